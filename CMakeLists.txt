@@ -1,0 +1,85 @@
+cmake_minimum_required(VERSION 3.18)
+project(handsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# Debian's Simbody 3.7 is built WITHOUT NDEBUG, and SimTK::CacheEntryInfo
+# (StateImpl.h) changes layout under NDEBUG: every TU that includes Simbody
+# headers must be compiled without NDEBUG or it crashes in realizeTopology().
+# We keep the optimisation level and drop NDEBUG from every configuration;
+# model/simbody.h also refuses to compile if NDEBUG is defined.
+foreach(cfg RELEASE RELWITHDEBINFO MINSIZEREL)
+  string(REPLACE "-DNDEBUG" "" CMAKE_CXX_FLAGS_${cfg} "${CMAKE_CXX_FLAGS_${cfg}}")
+endforeach()
+
+option(HANDSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HANDSIM_BUILD_BENCH "Build the Google Benchmark suite" ON)
+
+find_package(Simbody REQUIRED CONFIG)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS REQUIRED)
+find_package(urdfdom REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Qhull QUIET)
+
+include(cmake/handsim_warnings.cmake)
+
+# One library, its parts in the fixed folders. Dependencies flow one way:
+# model <- {control, contact} <- experiments (checked by tests/layering_check.sh).
+file(GLOB HANDSIM_MODEL_SOURCES CONFIGURE_DEPENDS model/*.cpp)
+file(GLOB HANDSIM_CONTROL_SOURCES CONFIGURE_DEPENDS control/*.cpp)
+file(GLOB HANDSIM_CONTACT_SOURCES CONFIGURE_DEPENDS contact/*.cpp)
+file(GLOB HANDSIM_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS experiments/*.cpp)
+list(FILTER HANDSIM_EXPERIMENTS_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+
+add_library(handsim STATIC
+  ${HANDSIM_MODEL_SOURCES} ${HANDSIM_CONTROL_SOURCES}
+  ${HANDSIM_CONTACT_SOURCES} ${HANDSIM_EXPERIMENTS_SOURCES})
+target_include_directories(handsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
+target_compile_options(handsim PUBLIC -UNDEBUG)
+target_compile_definitions(handsim PUBLIC
+  HANDSIM_VERSION="${PROJECT_VERSION}"
+  HANDSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_link_libraries(handsim PUBLIC
+  SimTKsimbody SimTKmath SimTKcommon
+  Eigen3::Eigen
+  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
+  ${urdfdom_LIBRARIES} yaml-cpp CLI11::CLI11)
+target_include_directories(handsim PUBLIC ${urdfdom_INCLUDE_DIRS})
+if(Qhull_FOUND)
+  target_link_libraries(handsim PUBLIC Qhull::qhullcpp Qhull::qhull_r)
+  target_compile_definitions(handsim PUBLIC HANDSIM_HAVE_QHULL=1)
+endif()
+handsim_warnings(handsim)
+
+# Git revision for run metadata.
+execute_process(COMMAND git rev-parse --short HEAD
+  WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}
+  OUTPUT_VARIABLE HANDSIM_GIT_REV OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT HANDSIM_GIT_REV)
+  set(HANDSIM_GIT_REV "unknown")
+endif()
+target_compile_definitions(handsim PUBLIC HANDSIM_GIT_REV="${HANDSIM_GIT_REV}")
+
+add_executable(handsim_cli experiments/main.cpp)
+set_target_properties(handsim_cli PROPERTIES OUTPUT_NAME handsim)
+target_link_libraries(handsim_cli PRIVATE handsim)
+handsim_warnings(handsim_cli)
+
+if(HANDSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(HANDSIM_BUILD_BENCH)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    add_subdirectory(bench)
+  endif()
+endif()

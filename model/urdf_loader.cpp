@@ -1,0 +1,278 @@
+#include "model/urdf_loader.h"
+
+#include <console_bridge/console.h>
+#include <urdf_parser/urdf_parser.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <map>
+#include <mutex>
+#include <set>
+#include <sstream>
+
+#include "model/model_error.h"
+
+namespace handsim {
+
+const char* jointTypeName(JointType type) {
+  switch (type) {
+    case JointType::Revolute: return "revolute";
+    case JointType::Continuous: return "continuous";
+    case JointType::Prismatic: return "prismatic";
+    case JointType::Fixed: return "fixed";
+  }
+  return "?";
+}
+
+int HandDescription::findLink(const std::string& n) const {
+  for (size_t i = 0; i < links.size(); ++i)
+    if (links[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+int HandDescription::findJoint(const std::string& n) const {
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+// Collects urdfdom's console_bridge messages so they reach our exception text.
+class CapturingHandler : public console_bridge::OutputHandler {
+ public:
+  void log(const std::string& text, console_bridge::LogLevel level, const char*, int) override {
+    if (level >= console_bridge::CONSOLE_BRIDGE_LOG_WARN) {
+      if (!messages.empty()) messages += "; ";
+      messages += text;
+    }
+  }
+  std::string messages;
+};
+
+std::mutex g_parse_mutex;  // console_bridge's handler is process-global
+
+SimTK::Transform toTransform(const urdf::Pose& pose) {
+  double qw, qx, qy, qz;
+  pose.rotation.getQuaternion(qx, qy, qz, qw);
+  SimTK::Rotation R(SimTK::Quaternion(qw, qx, qy, qz));
+  return SimTK::Transform(R, SimTK::Vec3(pose.position.x, pose.position.y, pose.position.z));
+}
+
+[[noreturn]] void fail(const std::string& source, const std::string& what) {
+  throw ModelError(source + ": " + what);
+}
+
+std::string num(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+LinkSpec convertLink(const urdf::Link& link, const std::string& source) {
+  LinkSpec out;
+  out.name = link.name;
+  if (link.inertial) {
+    const urdf::Inertial& in = *link.inertial;
+    const std::string where = "link '" + link.name + "' <inertial>";
+    if (!std::isfinite(in.mass) || in.mass <= 0)
+      fail(source, where + "<mass value>: must be > 0, got " + num(in.mass));
+    // I_Com in the inertial frame I, then re-expressed in the link frame L.
+    for (double v : {in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz})
+      if (!std::isfinite(v)) fail(source, where + "<inertia>: non-finite entry");
+    const SimTK::Mat33 I_I(in.ixx, in.ixy, in.ixz,
+                           in.ixy, in.iyy, in.iyz,
+                           in.ixz, in.iyz, in.izz);
+    // positive definite: leading principal minors > 0
+    const double m1 = in.ixx;
+    const double m2 = in.ixx * in.iyy - in.ixy * in.ixy;
+    const double m3 = SimTK::det(I_I);
+    if (!(m1 > 0 && m2 > 0 && m3 > 0))
+      fail(source, where + "<inertia>: tensor is not positive definite (ixx=" + num(in.ixx) +
+                       " iyy=" + num(in.iyy) + " izz=" + num(in.izz) + " ixy=" + num(in.ixy) +
+                       " ixz=" + num(in.ixz) + " iyz=" + num(in.iyz) + ")");
+    // principal moments must satisfy the triangle inequality of a physical body
+    Eigen::Matrix3d I_e;
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j) I_e(i, j) = I_I(i, j);
+    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I_e).eigenvalues();
+    const double slack = 1e-9 * (ev[0] + ev[1] + ev[2]);
+    if (ev[0] + ev[1] + slack < ev[2] || ev[1] + ev[2] + slack < ev[0] ||
+        ev[0] + ev[2] + slack < ev[1])
+      fail(source, where + "<inertia>: principal moments violate the triangle inequality");
+    const SimTK::Transform X_LI = toTransform(in.origin);
+    const SimTK::Inertia I_Com_I{SimTK::SymMat33(I_I)};
+    out.has_inertial = true;
+    out.mass_kg = in.mass;
+    out.p_LCom = X_LI.p();
+    out.I_Com_L = I_Com_I.reexpress(~X_LI.R());
+  }
+  for (const auto& col : link.collision_array) {
+    if (!col || !col->geometry) continue;
+    CollisionShape s;
+    s.X_LG = toTransform(col->origin);
+    switch (col->geometry->type) {
+      case urdf::Geometry::SPHERE:
+        s.kind = CollisionShape::Kind::Sphere;
+        s.radius_m = static_cast<const urdf::Sphere&>(*col->geometry).radius;
+        break;
+      case urdf::Geometry::BOX: {
+        s.kind = CollisionShape::Kind::Box;
+        const auto& d = static_cast<const urdf::Box&>(*col->geometry).dim;
+        s.box_size_m = SimTK::Vec3(d.x, d.y, d.z);
+        break;
+      }
+      case urdf::Geometry::CYLINDER: {
+        s.kind = CollisionShape::Kind::Cylinder;
+        const auto& c = static_cast<const urdf::Cylinder&>(*col->geometry);
+        s.radius_m = c.radius;
+        s.length_m = c.length;
+        break;
+      }
+      case urdf::Geometry::MESH:
+        s.kind = CollisionShape::Kind::Mesh;
+        s.mesh_filename = static_cast<const urdf::Mesh&>(*col->geometry).filename;
+        break;
+    }
+    out.collisions.push_back(s);
+  }
+  return out;
+}
+
+JointSpec convertJoint(const urdf::Joint& j, const std::string& source) {
+  JointSpec out;
+  out.name = j.name;
+  out.parent = j.parent_link_name;
+  out.child = j.child_link_name;
+  out.X_PJ = toTransform(j.parent_to_joint_origin_transform);
+  const std::string where = "joint '" + j.name + "'";
+  switch (j.type) {
+    case urdf::Joint::REVOLUTE: out.type = JointType::Revolute; break;
+    case urdf::Joint::CONTINUOUS: out.type = JointType::Continuous; break;
+    case urdf::Joint::PRISMATIC: out.type = JointType::Prismatic; break;
+    case urdf::Joint::FIXED: out.type = JointType::Fixed; break;
+    default:
+      fail(source, where + ": type not supported (expected revolute, continuous, prismatic or fixed)");
+  }
+  if (out.type != JointType::Fixed) {
+    SimTK::Vec3 a(j.axis.x, j.axis.y, j.axis.z);
+    const double n = a.norm();
+    if (!(n > 1e-12) || !std::isfinite(n)) fail(source, where + " <axis xyz>: must be a non-zero vector");
+    out.axis_J = SimTK::UnitVec3(a / n, true);
+  }
+  if (j.limits && (out.type == JointType::Revolute || out.type == JointType::Prismatic)) {
+    out.has_limits = true;
+    out.lower = j.limits->lower;
+    out.upper = j.limits->upper;
+    if (!std::isfinite(out.lower) || !std::isfinite(out.upper))
+      fail(source, where + " <limit>: lower/upper must be finite");
+    if (out.lower > out.upper)
+      fail(source, where + " <limit>: lower (" + num(out.lower) + ") > upper (" + num(out.upper) + ")");
+  }
+  if (j.limits) {
+    out.effort = j.limits->effort;
+    out.velocity = j.limits->velocity;
+    if (out.effort < 0) fail(source, where + " <limit effort>: must be >= 0");
+  }
+  if (j.dynamics) {
+    out.damping = j.dynamics->damping;
+    out.friction = j.dynamics->friction;
+    if (!(out.damping >= 0)) fail(source, where + " <dynamics damping>: must be >= 0");
+  }
+  if (j.mimic) {
+    if (out.type == JointType::Fixed) fail(source, where + " <mimic>: a fixed joint cannot mimic");
+    out.mimic.present = true;
+    out.mimic.leader = j.mimic->joint_name;
+    out.mimic.multiplier = j.mimic->multiplier;
+    out.mimic.offset = j.mimic->offset;
+    if (!std::isfinite(out.mimic.multiplier) || !std::isfinite(out.mimic.offset))
+      fail(source, where + " <mimic>: multiplier/offset must be finite");
+  }
+  return out;
+}
+
+}  // namespace
+
+HandDescription parseUrdfString(const std::string& xml, const std::string& source) {
+  urdf::ModelInterfaceSharedPtr model;
+  {
+    std::lock_guard<std::mutex> lock(g_parse_mutex);
+    CapturingHandler handler;
+    console_bridge::useOutputHandler(&handler);
+    try {
+      model = urdf::parseURDF(xml);
+    } catch (const std::exception& e) {
+      console_bridge::restorePreviousOutputHandler();
+      fail(source, std::string("invalid URDF: ") + e.what());
+    }
+    console_bridge::restorePreviousOutputHandler();
+    if (!model)
+      fail(source, "invalid URDF: " + (handler.messages.empty() ? std::string("parse failed")
+                                                                 : handler.messages));
+  }
+
+  HandDescription desc;
+  desc.name = model->getName();
+  desc.source = source;
+  if (!model->getRoot()) fail(source, "no root link");
+  desc.root_link = model->getRoot()->name;
+
+  // Links and joints in tree order (parents first), depth-first from the root.
+  std::function<void(const urdf::Link&)> visit = [&](const urdf::Link& link) {
+    desc.links.push_back(convertLink(link, source));
+    for (const auto& j : link.child_joints) {
+      desc.joints.push_back(convertJoint(*j, source));
+      const auto child = model->getLink(j->child_link_name);
+      if (!child) fail(source, "joint '" + j->name + "': child link '" + j->child_link_name + "' not found");
+      visit(*child);
+    }
+  };
+  visit(*model->getRoot());
+
+  // Mimic: leader must exist and be movable; no cycles.
+  for (const auto& j : desc.joints) {
+    if (!j.mimic.present) continue;
+    std::set<std::string> seen{j.name};
+    std::string cur = j.mimic.leader;
+    while (true) {
+      const int li = desc.findJoint(cur);
+      if (li < 0)
+        fail(source, "joint '" + j.name + "' <mimic joint='" + j.mimic.leader +
+                         "'>: no joint of that name (mimic chain via '" + cur + "')");
+      if (desc.joints[li].type == JointType::Fixed)
+        fail(source, "joint '" + j.name + "' <mimic joint='" + cur + "'>: the leader is a fixed joint");
+      if (!seen.insert(cur).second) fail(source, "joint '" + j.name + "' <mimic>: cycle through '" + cur + "'");
+      if (!desc.joints[li].mimic.present) break;
+      cur = desc.joints[li].mimic.leader;
+    }
+  }
+
+  // Massless links: only where the mass matrix stays regular.
+  std::function<bool(const std::string&)> massBeyond = [&](const std::string& link) {
+    const LinkSpec& l = desc.links[desc.findLink(link)];
+    if (l.has_inertial) return true;
+    for (const auto& j : desc.joints)
+      if (j.parent == link && massBeyond(j.child)) return true;
+    return false;
+  };
+  for (const auto& j : desc.joints) {
+    if (j.type == JointType::Fixed) continue;
+    if (!massBeyond(j.child))
+      fail(source, "link '" + j.child + "' has no <inertial> and moves on joint '" + j.name +
+                       "' with no mass beyond it (singular mass matrix): add an <inertial>");
+  }
+  return desc;
+}
+
+HandDescription loadUrdfFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw ModelError(path + ": cannot open URDF file");
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parseUrdfString(ss.str(), path);
+}
+
+}  // namespace handsim
