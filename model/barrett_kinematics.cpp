@@ -123,7 +123,15 @@ BarrettIkResult solvePlanar(const BarrettGeometry& g, BarrettFinger f, const Eig
   PlaneCoords cands[2];
   const int nc = spreadCandidates(g, f, p_H, fixed_spread, cands, res.reason);
   const PlanarFingerGeometry pg{g.l2_m, g.l3_m};
+  // Keep the most informative reason: off-path (in range) > out of range > workspace.
   std::string why;
+  int why_rank = 0;
+  auto explain = [&](int rank, const std::string& text) {
+    if (rank >= why_rank) {
+      why_rank = rank;
+      why = text;
+    }
+  };
   double best_residual = INFINITY;
   for (int c = 0; c < nc; ++c) {
     for (int branch : {1, -1}) {
@@ -131,21 +139,22 @@ BarrettIkResult solvePlanar(const BarrettGeometry& g, BarrettFinger f, const Eig
       // planar 2-link in (r - l1, z): angles θk2, θk3
       const PlanarIkResult ik = planarIk(pg, {cands[c].r - g.l1_m, cands[c].z}, branch);
       if (!ik.reachable) {
-        why = ik.reason;
+        explain(1, ik.reason);
         continue;
       }
       const double th2 = std::remainder(ik.q_rad[0] - g.phi2_rad, 2 * M_PI);
       const double th3 = std::remainder(ik.q_rad[1] - g.phi3_rad, 2 * M_PI);
       if (!inRange(th2, 0, g.proximal_max_rad, 1e-12) || !inRange(th3, 0, g.distal_max_rad, 1e-12)) {
-        why = "joint solution (proximal " + deg(th2) + ", distal " + deg(th3) + ") is outside the ranges [0, " +
-              deg(g.proximal_max_rad) + "], [0, " + deg(g.distal_max_rad) + "]";
+        explain(2, "joint solution (proximal " + deg(th2) + ", distal " + deg(th3) + ") is outside the ranges [0, " +
+                       deg(g.proximal_max_rad) + "], [0, " + deg(g.distal_max_rad) + "]");
         continue;
       }
       const double residual = std::abs(th3 - g.coupling * th2);
       if (coupled && residual > coupling_tol) {
         if (residual < best_residual) {
           best_residual = residual;
-          why = "target is off the coupled fingertip path (distal - proximal/3 = " + deg(th3 - g.coupling * th2) + ")";
+          explain(3, "target is off the coupled fingertip path (distal - proximal/3 = " +
+                         deg(th3 - g.coupling * th2) + ")");
         }
         continue;
       }
