@@ -1,0 +1,140 @@
+// Experiment configuration: the YAML schema of `handsim run/sweep`, parsed into
+// plain structs with defaults. Degrees and millimetres in the file, SI here.
+// Every error names the file, the line and the key; unknown keys suggest the
+// nearest valid one. Schema reference: README "Config schema" and
+// experiments/configs/example_commented.yaml.
+#pragma once
+#include <yaml-cpp/yaml.h>
+
+#include <array>
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace handsim {
+
+/// Bad config input: the message names file:line and the key.
+class ConfigError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+using Vec3d = std::array<double, 3>;
+
+struct HandConfig {
+  std::string urdf;                 ///< absolute path (resolved against the config's folder)
+  bool coupled = true;              ///< enforce <mimic> couplings
+  Vec3d base_xyz_m{0, 0, 0};        ///< palm/base pose in World (config: base_xyz_mm)
+  Vec3d base_rpy_rad{0, 0, 0};      ///< (config: base_rpy_deg), URDF roll-pitch-yaw
+  Vec3d gravity_m_per_s2{0, 0, -9.80665};
+  bool joint_limits = true;         ///< stops at URDF limits
+  double limit_stiffness_Nm_per_rad = 1e3;
+};
+
+/// A per-joint value: one number for all, or a map joint -> number.
+struct PerJoint {
+  std::optional<double> all;
+  std::map<std::string, double> by_joint;
+  bool empty() const { return !all && by_joint.empty(); }
+};
+
+struct ControllerConfig {
+  std::string kind = "joint_ct";    ///< joint_ct | ik_cartesian | task_space | jacobian_transpose | none
+  std::optional<double> omega_n_rad_per_s;  ///< with zeta: Kp = ωn², Kd = 2ζωn
+  double zeta = 1.0;
+  PerJoint kp, kd;                  ///< 1/s², 1/s (joint) or the task-space equivalents
+  std::string reference = "exponential";  ///< exponential | step | quintic
+  double time_constant_s = 0.1;     ///< exponential T (seed 002 eq. 17)
+  double move_time_s = 1.0;         ///< quintic duration
+  std::map<std::string, double> targets_rad;  ///< config: targets_deg, per joint
+  std::string target_link;          ///< Cartesian target: link name (fingertip)
+  std::optional<Vec3d> target_xyz_m;        ///< config: target_mm.xyz, in World
+  std::string effort_limit = "none";        ///< none | urdf | values
+  PerJoint effort_limit_Nm;
+  double mass_scale = 1.0;          ///< model mismatch: controller's masses × this
+  double length_scale = 1.0;        ///< model mismatch: controller's joint offsets × this
+};
+
+struct ObjectConfig {
+  std::string name;
+  std::string shape = "half_space";  ///< half_space | box | sphere | cylinder
+  bool fixed = true;
+  Vec3d position_m{0, 0, 0};        ///< config: position_mm
+  Vec3d rpy_rad{0, 0, 0};           ///< config: rpy_deg
+  Vec3d normal{1, 0, 0};            ///< half_space outward normal (into free space), World
+  Vec3d size_m{0, 0, 0};            ///< box full edge lengths (config: size_mm)
+  double radius_m = 0, length_m = 0;
+  double mass_kg = 0;               ///< free objects
+  double stiffness_N_per_m = 1e5;
+  double damping_N_s_per_m = 0;
+  std::string law = "linear";       ///< linear | linear_clamped | hunt_crossley
+  double hc_exponent = 1.5, hc_c_s_per_m = 0;
+  double mu = 0;                    ///< Coulomb friction coefficient
+  double transition_velocity_m_per_s = 1e-3;
+  std::string material = "metal";
+};
+
+struct ContactPointConfig {
+  std::string name;
+  std::string link;
+  Vec3d point_m{0, 0, 0};           ///< config: point_mm, in the link frame
+  double radius_m = 0;              ///< config: radius_mm (0 = point)
+};
+
+struct IntegratorConfig {
+  std::string name = "cvode";       ///< cvode | cpodes | rk-merson
+  double accuracy = 1e-6;
+};
+
+struct OutputConfig {
+  bool plots = true;
+};
+
+struct SweepParameter {
+  std::string path;                 ///< dotted path into the config, e.g. objects.0.stiffness_N_per_m
+  std::vector<YAML::Node> values;   ///< expanded values (scalars)
+};
+
+struct SweepConfig {
+  bool present = false;
+  std::string mode = "product";     ///< product | zip
+  std::vector<SweepParameter> parameters;
+};
+
+struct Config {
+  std::string source;               ///< config file path
+  HandConfig hand;
+  std::map<std::string, double> initial_q_rad;     ///< config: initial.q_deg
+  std::map<std::string, double> initial_u_rad_per_s;  ///< config: initial.qdot_deg_per_s
+  ControllerConfig controller;
+  std::vector<ObjectConfig> objects;
+  std::vector<ContactPointConfig> contacts;
+  IntegratorConfig integrator;
+  double duration_s = 1.0;
+  double sample_interval_s = 1e-3;
+  OutputConfig output;
+  SweepConfig sweep;
+};
+
+/// Reads and validates a config file. Throws ConfigError (file:line: key: ...).
+Config loadConfig(const std::string& path);
+
+/// Parses a YAML tree as if read from `source` (relative paths against its folder).
+Config parseConfig(const YAML::Node& root, const std::string& source);
+
+/// Reads the YAML tree of a config file. Throws ConfigError.
+YAML::Node readConfigYaml(const std::string& path);
+
+/// Sets a dotted path (a.b.0.c) in a YAML tree to a scalar value. Throws ConfigError
+/// naming the path when an intermediate element is missing.
+void setConfigPath(YAML::Node& root, const std::string& path, const YAML::Node& value);
+
+/// The resolved config (all defaults filled in), as JSON text, for meta.json.
+std::string configToJson(const Config& c);
+
+/// Levenshtein distance, for "did you mean" suggestions.
+int editDistance(const std::string& a, const std::string& b);
+
+}  // namespace handsim

@@ -1,0 +1,39 @@
+// CSV output: round-trip doubles ('.' decimal, shortest form that parses back
+// exactly, std::to_chars: no locale), a header row with units in the names.
+#pragma once
+#include <cstdio>
+#include <string>
+#include <vector>
+
+namespace handsim {
+
+/// Shortest decimal text that reads back to exactly `v` ("nan", "inf" for non-finite).
+std::string formatDouble(double v);
+
+/// Streams rows to a file. The file is written as `<path>.partial` and renamed
+/// to `path` by finish(); abandon() keeps it under `<stem>.partial.csv` so a
+/// half-written file is never mistaken for a finished one.
+class CsvWriter {
+ public:
+  CsvWriter(const std::string& path, const std::vector<std::string>& header);
+  ~CsvWriter();
+  CsvWriter(const CsvWriter&) = delete;
+  CsvWriter& operator=(const CsvWriter&) = delete;
+
+  /// Appends one row; must have as many values as the header. Throws std::runtime_error.
+  void row(const std::vector<double>& values);
+  /// Flushes, fsyncs and renames to the final path. Returns it.
+  std::string finish();
+  /// Flushes and keeps the file as `<stem>.partial.csv`. Returns that path.
+  std::string abandon();
+  size_t rows() const { return rows_; }
+  size_t columns() const { return columns_; }
+
+ private:
+  std::string path_, tmp_;
+  std::FILE* f_ = nullptr;
+  size_t columns_ = 0, rows_ = 0;
+  std::string line_;
+};
+
+}  // namespace handsim
