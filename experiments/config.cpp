@@ -217,8 +217,7 @@ ControllerConfig parseController(const Reader& r, const YAML::Node& n) {
 
 ObjectConfig parseObject(const Reader& r, const YAML::Node& n, const std::string& p) {
   r.checkKeys(n, p, {"name", "shape", "fixed", "position_mm", "rpy_deg", "normal", "size_mm", "radius_mm", "length_mm",
-                     "mass_kg", "stiffness_N_per_m", "damping_N_s_per_m", "law", "hc_exponent", "hc_c_s_per_m", "mu",
-                     "transition_velocity_m_per_s", "material"});
+                     "mass_kg", "stiffness_N_per_m", "damping_N_s_per_m", "mu", "material"});
   ObjectConfig o;
   o.name = r.string(n, p, "name", "");
   if (o.name.empty()) r.fail(n, p + ".name", "required");
@@ -240,11 +239,7 @@ ObjectConfig parseObject(const Reader& r, const YAML::Node& n, const std::string
   if (!o.fixed && o.shape == "half_space") r.fail(n, p + ".fixed", "a half_space cannot be free");
   o.stiffness_N_per_m = r.positive(n, p, "stiffness_N_per_m", o.stiffness_N_per_m);
   o.damping_N_s_per_m = r.nonNegative(n, p, "damping_N_s_per_m", o.damping_N_s_per_m);
-  o.law = r.choice(n, p, "law", o.law, {"linear", "linear_clamped", "hunt_crossley"});
-  o.hc_exponent = r.positive(n, p, "hc_exponent", o.hc_exponent);
-  o.hc_c_s_per_m = r.nonNegative(n, p, "hc_c_s_per_m", o.hc_c_s_per_m);
   o.mu = r.nonNegative(n, p, "mu", o.mu);
-  o.transition_velocity_m_per_s = r.positive(n, p, "transition_velocity_m_per_s", o.transition_velocity_m_per_s);
   o.material = r.string(n, p, "material", o.material);
   return o;
 }
@@ -335,7 +330,7 @@ YAML::Node readConfigYaml(const std::string& path) {
 Config parseConfig(const YAML::Node& root, const std::string& source) {
   Reader r(source);
   if (!root || !root.IsMap()) r.fail(root, "(top level)", "expected a mapping of sections");
-  r.checkKeys(root, "", {"hand", "initial", "controller", "objects", "contacts", "integrator", "duration_s",
+  r.checkKeys(root, "", {"hand", "initial", "controller", "objects", "contacts", "contact_model", "integrator", "duration_s",
                          "sample_interval_s", "output", "sweep"});
   Config c;
   c.source = source;
@@ -366,6 +361,16 @@ Config parseConfig(const YAML::Node& root, const std::string& source) {
     }
   }
   if (!c.objects.empty() && c.contacts.empty()) r.fail(root["objects"], "contacts", "objects given but no contact points on the hand");
+  if (const YAML::Node cm = root["contact_model"]) {
+    const std::string p = "contact_model";
+    r.checkKeys(cm, p, {"law", "hc_exponent", "hc_c_s_per_m", "friction", "transition_velocity_m_per_s"});
+    ContactModelConfig& m = c.contact_model;
+    m.law = r.choice(cm, p, "law", m.law, {"linear", "linear_clamped", "hunt_crossley"});
+    m.hc_exponent = r.positive(cm, p, "hc_exponent", m.hc_exponent);
+    m.hc_c_s_per_m = r.nonNegative(cm, p, "hc_c_s_per_m", m.hc_c_s_per_m);
+    m.friction = r.boolean(cm, p, "friction", m.friction);
+    m.transition_velocity_m_per_s = r.positive(cm, p, "transition_velocity_m_per_s", m.transition_velocity_m_per_s);
+  }
   if (const YAML::Node ig = root["integrator"]) {
     r.checkKeys(ig, "integrator", {"name", "accuracy"});
     c.integrator.name = r.choice(ig, "integrator", "name", c.integrator.name, {"cvode", "cpodes", "rk-merson"});
@@ -463,14 +468,15 @@ std::string configToJson(const Config& c) {
     objs.push_back({{"name", o.name}, {"shape", o.shape}, {"fixed", o.fixed}, {"position_m", o.position_m},
                     {"rpy_rad", o.rpy_rad}, {"normal", o.normal}, {"size_m", o.size_m}, {"radius_m", o.radius_m},
                     {"length_m", o.length_m}, {"mass_kg", o.mass_kg}, {"stiffness_N_per_m", o.stiffness_N_per_m},
-                    {"damping_N_s_per_m", o.damping_N_s_per_m}, {"law", o.law}, {"hc_exponent", o.hc_exponent},
-                    {"hc_c_s_per_m", o.hc_c_s_per_m}, {"mu", o.mu},
-                    {"transition_velocity_m_per_s", o.transition_velocity_m_per_s}, {"material", o.material}});
+                    {"damping_N_s_per_m", o.damping_N_s_per_m}, {"mu", o.mu}, {"material", o.material}});
   j["objects"] = objs;
   ordered_json cs = ordered_json::array();
   for (const auto& p : c.contacts)
     cs.push_back({{"name", p.name}, {"link", p.link}, {"point_m", p.point_m}, {"radius_m", p.radius_m}});
   j["contacts"] = cs;
+  const ContactModelConfig& cm = c.contact_model;
+  j["contact_model"] = {{"law", cm.law}, {"hc_exponent", cm.hc_exponent}, {"hc_c_s_per_m", cm.hc_c_s_per_m},
+                        {"friction", cm.friction}, {"transition_velocity_m_per_s", cm.transition_velocity_m_per_s}};
   j["integrator"] = {{"name", c.integrator.name}, {"accuracy", c.integrator.accuracy}};
   j["duration_s"] = c.duration_s;
   j["sample_interval_s"] = c.sample_interval_s;

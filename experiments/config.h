@@ -67,13 +67,19 @@ struct ObjectConfig {
   Vec3d size_m{0, 0, 0};            ///< box full edge lengths (config: size_mm)
   double radius_m = 0, length_m = 0;
   double mass_kg = 0;               ///< free objects
-  double stiffness_N_per_m = 1e5;
-  double damping_N_s_per_m = 0;
-  std::string law = "linear";       ///< linear | linear_clamped | hunt_crossley
-  double hc_exponent = 1.5, hc_c_s_per_m = 0;
-  double mu = 0;                    ///< Coulomb friction coefficient
-  double transition_velocity_m_per_s = 1e-3;
+  double stiffness_N_per_m = 1e5;   ///< Ke (seed 002 eq. 11)
+  double damping_N_s_per_m = 0;     ///< Be
+  double mu = 0;                    ///< Coulomb friction coefficient (static = dynamic)
   std::string material = "metal";
+};
+
+/// The contact law shared by all objects.
+struct ContactModelConfig {
+  std::string law = "linear";       ///< linear | linear_clamped | hunt_crossley
+  double hc_exponent = 1.5;         ///< Hunt-Crossley n
+  double hc_c_s_per_m = 0;          ///< Hunt-Crossley c
+  bool friction = true;
+  double transition_velocity_m_per_s = 1e-3;  ///< regularised Coulomb
 };
 
 struct ContactPointConfig {
@@ -111,6 +117,7 @@ struct Config {
   ControllerConfig controller;
   std::vector<ObjectConfig> objects;
   std::vector<ContactPointConfig> contacts;
+  ContactModelConfig contact_model;
   IntegratorConfig integrator;
   double duration_s = 1.0;
   double sample_interval_s = 1e-3;

@@ -1,10 +1,27 @@
-// handsim command-line program.
+// handsim command-line program: model, run, sweep, merge.
 #include <CLI/CLI.hpp>
+#include <filesystem>
 #include <iostream>
 
+#include "experiments/config.h"
+#include "experiments/run.h"
+#include "experiments/sweep_driver.h"
 #include "model/hand_model.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
+
+namespace {
+
+// Makes the plots of a run or sweep directory with Debian's python3 + matplotlib.
+int plot(const std::string& args) {
+  const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string cmd = py + " " + std::string(HANDSIM_SOURCE_DIR) + "/plots/" + args;
+  const int rc = std::system(cmd.c_str());
+  if (rc != 0) std::cerr << "handsim: plotting failed: " << cmd << "\n";
+  return rc == 0 ? 0 : 2;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"handsim: model and control multi-fingered robot hands (Simbody)"};
@@ -17,8 +34,34 @@ int main(int argc, char** argv) {
   model_cmd->add_option("URDF", urdf_path, "URDF file")->required();
   model_cmd->add_flag("--uncoupled", uncoupled, "Treat <mimic> joints as independent DOFs");
 
+  std::string config_path, out_dir;
+  bool do_plot = false;
+  auto* run_cmd = app.add_subcommand("run", "Run one experiment config: DIR/trajectory.csv + DIR/meta.json");
+  run_cmd->add_option("CONFIG", config_path, "YAML config")->required();
+  run_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
+  run_cmd->add_flag("--plot", do_plot, "Also make the figures (plots/run_figures.py)");
+
+  handsim::SweepOptions sweep_opt;
+  std::string shard_spec;
+  auto* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep: DIR/runs/<id>/..., DIR/summary.csv");
+  sweep_cmd->add_option("CONFIG", config_path, "YAML config with a sweep: section")->required();
+  sweep_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
+  sweep_cmd->add_option("--jobs,-j", sweep_opt.jobs, "Parallel runs (default: all cores)")->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_option("--shard", shard_spec, "Run only shard I of N (I/N, 0 <= I < N)");
+  sweep_cmd->add_flag("--resume", sweep_opt.resume, "Skip runs already complete in DIR");
+  sweep_cmd->add_flag("--yes", sweep_opt.yes, "Allow very large sweeps");
+  sweep_cmd->add_flag("--plot", do_plot, "Also make the sweep figures (plots/sweep_figures.py)");
+
+  std::vector<std::string> merge_dirs;
+  auto* merge_cmd = app.add_subcommand("merge", "Join the finished runs of sweep shards into one summary.csv");
+  merge_cmd->add_option("DIR", merge_dirs, "Sweep output directories")->required();
+  merge_cmd->add_option("--out", out_dir, "Where to write summary.csv (default: the first DIR)");
+
   CLI11_PARSE(app, argc, argv);
 
+  auto defaultOut = [&]() {
+    return out_dir.empty() ? "out/" + std::filesystem::path(config_path).stem().string() : out_dir;
+  };
   try {
     if (*model_cmd) {
       handsim::ModelOptions opt;
@@ -26,6 +69,28 @@ int main(int argc, char** argv) {
       handsim::HandModel model(handsim::loadUrdfFile(urdf_path), opt);
       model.finalize();
       std::cout << model.summaryJson() << "\n";
+    } else if (*run_cmd) {
+      const handsim::Config cfg = handsim::loadConfig(config_path);
+      if (cfg.sweep.present) std::cerr << "handsim: note: the sweep: section is ignored by `run` (use `sweep`)\n";
+      const std::string out = defaultOut();
+      const handsim::RunOutcome oc = handsim::runExperiment(cfg, out);
+      std::cout << "run: " << oc.status << " at t = " << oc.t_end_s << " s"
+                << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
+      if (do_plot && cfg.output.plots) plot("run_figures.py " + out + " --out " + out);
+      return oc.ok ? 0 : 3;
+    } else if (*sweep_cmd) {
+      if (!shard_spec.empty()) sweep_opt.shard = handsim::parseShard(shard_spec);
+      sweep_opt.out_dir = defaultOut();
+      const handsim::SweepReport r = handsim::runSweep(config_path, sweep_opt);
+      std::cout << "sweep: " << r.selected << " of " << r.total << " runs selected, " << r.ran << " ran, "
+                << r.skipped << " skipped (complete), " << r.failed << " failed -> " << sweep_opt.out_dir << "\n";
+      if (do_plot) plot("sweep_figures.py " + sweep_opt.out_dir + " --out " + sweep_opt.out_dir);
+    } else if (*merge_cmd) {
+      const std::string out = out_dir.empty() ? merge_dirs.front() : out_dir;
+      const size_t missing = handsim::mergeSweeps(merge_dirs, out);
+      std::cout << "merge: summary.csv in " << out << (missing ? ", " + std::to_string(missing) + " runs missing" : "")
+                << "\n";
+      return missing ? 4 : 0;
     }
   } catch (const std::exception& e) {
     std::cerr << "handsim: error: " << e.what() << "\n";

@@ -1,0 +1,273 @@
+#include "experiments/sweep_driver.h"
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "experiments/atomic_file.h"
+#include "experiments/csv_writer.h"
+#include "experiments/run.h"
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+namespace handsim {
+
+namespace {
+
+std::string csvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string jsonNumberText(const ordered_json& v) {
+  if (v.is_null()) return "nan";
+  if (v.is_number_integer()) return std::to_string(v.get<long long>());
+  if (v.is_number()) return formatDouble(v.get<double>());
+  return csvField(v.is_string() ? v.get<std::string>() : v.dump());
+}
+
+// Finished run meta.json, or null json if absent/unreadable.
+ordered_json readMeta(const fs::path& dir) {
+  std::error_code ec;
+  const fs::path p = dir / "meta.json";
+  if (!fs::exists(p, ec)) return nullptr;
+  try {
+    ordered_json j = ordered_json::parse(readFile(p.string()));
+    if (!j.contains("status") || !j.contains("run_id")) return nullptr;
+    return j;
+  } catch (const std::exception&) {
+    return nullptr;
+  }
+}
+
+// summary.csv from the finished runs, in sweep order.
+void writeSummary(const ordered_json& sweep, const std::map<int, ordered_json>& metas, const fs::path& out) {
+  std::string s = "run_index,run_id";
+  for (const auto& p : sweep["parameters"]) s += "," + csvField(p.get<std::string>());
+  s += ",status,t_end_s";
+  for (const auto& m : metricNames()) s += "," + m;
+  s += ",reason\n";
+  for (const auto& [index, meta] : metas) {
+    s += std::to_string(index) + "," + meta["run_id"].get<std::string>();
+    for (const auto& v : meta["sweep"]["values"]) s += "," + csvField(v.get<std::string>());
+    s += "," + meta["status"].get<std::string>() + "," + jsonNumberText(meta["t_end_s"]);
+    for (const auto& m : metricNames()) s += "," + jsonNumberText(meta["metrics"].value(m, ordered_json()));
+    s += "," + csvField(meta.value("reason", "")) + "\n";
+  }
+  writeFileAtomic((out / "summary.csv").string(), s);
+}
+
+ordered_json sweepJson(const std::string& config_path, const SweepConfig& sc, const std::vector<SweepRun>& runs) {
+  ordered_json j;
+  j["config"] = fs::weakly_canonical(config_path).string();
+  j["mode"] = sc.mode;
+  ordered_json params = ordered_json::array();
+  for (const auto& p : sc.parameters) params.push_back(p.path);
+  j["parameters"] = params;
+  j["total_runs"] = runs.size();
+  ordered_json list = ordered_json::array();
+  for (const auto& r : runs) {
+    ordered_json values = ordered_json::array();
+    for (const auto& kv : r.params) values.push_back(kv.second);
+    list.push_back({{"index", r.index}, {"id", r.id}, {"values", values}});
+  }
+  j["runs"] = list;
+  return j;
+}
+
+class Progress {
+ public:
+  Progress(size_t total) : total_(total), tty_(isatty(STDERR_FILENO)), start_(std::chrono::steady_clock::now()) {}
+  void tick(size_t done) {
+    std::lock_guard<std::mutex> lock(mu_);
+    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+    const double rate = el > 0 ? done / el : 0;
+    const double eta = rate > 0 ? (total_ - done) / rate : 0;
+    if (tty_) {
+      std::fprintf(stderr, "\rsweep: %zu/%zu runs, %.2f runs/s, ETA %.0f s   ", done, total_, rate, eta);
+      if (done == total_) std::fprintf(stderr, "\n");
+    } else if (done == total_ || done * 10 / std::max<size_t>(total_, 1) != last_decile_) {
+      last_decile_ = done * 10 / std::max<size_t>(total_, 1);
+      std::fprintf(stderr, "sweep: %zu/%zu runs, %.2f runs/s, ETA %.0f s\n", done, total_, rate, eta);
+    }
+  }
+
+ private:
+  size_t total_;
+  bool tty_;
+  std::chrono::steady_clock::time_point start_;
+  std::mutex mu_;
+  size_t last_decile_ = 0;
+};
+
+// Test hook: HANDSIM_TEST_EXIT_AFTER_RUNS=N ends the process abruptly after N
+// finished runs, as a kill would (no cleanup, no summary).
+long exitAfterRuns() {
+  const char* v = std::getenv("HANDSIM_TEST_EXIT_AFTER_RUNS");
+  return v ? std::atol(v) : -1;
+}
+
+}  // namespace
+
+SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
+  const YAML::Node root = readConfigYaml(config_path);
+  const Config base = parseConfig(root, config_path);
+  if (!base.sweep.present) throw ConfigError(config_path + ": no 'sweep:' section (use `handsim run` for one run)");
+  const size_t n = sweepSize(base.sweep);
+  if (n > opt.max_runs_without_yes && !opt.yes) {
+    // ~ rows × columns × 20 bytes per run
+    const double rows = base.duration_s / base.sample_interval_s + 1;
+    const double est_bytes = n * rows * 40 * 20.0;
+    throw ConfigError(config_path + ": sweep has " + std::to_string(n) + " runs (estimated output " +
+                      std::to_string(static_cast<long long>(est_bytes / 1e9)) +
+                      " GB); pass --yes to run more than " + std::to_string(opt.max_runs_without_yes));
+  }
+  const std::vector<SweepRun> runs = expandSweep(base.sweep);
+  // Validate every run's config before writing anything.
+  std::vector<Config> configs;
+  configs.reserve(runs.size());
+  for (const auto& r : runs) {
+    const YAML::Node tree = applySweepRun(root, r);
+    try {
+      configs.push_back(parseConfig(tree, config_path));
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(e.what()) + " (in sweep run " + std::to_string(r.index) + ")");
+    }
+  }
+  validateExperiment(configs.front());
+
+  const fs::path out(opt.out_dir);
+  fs::create_directories(out / "runs");
+  const ordered_json sweep = sweepJson(config_path, base.sweep, runs);
+  const fs::path sweep_file = out / "sweep.json";
+  std::error_code ec;
+  if (fs::exists(sweep_file, ec)) {
+    const ordered_json old = ordered_json::parse(readFile(sweep_file.string()));
+    if (old["runs"] != sweep["runs"])
+      throw ConfigError(opt.out_dir + " holds a different sweep (sweep.json differs); use another --out");
+  } else {
+    writeFileAtomic(sweep_file.string(), sweep.dump(2) + "\n");
+  }
+
+  SweepReport rep;
+  rep.total = runs.size();
+  std::vector<size_t> todo;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (opt.shard && !opt.shard->contains(runs[i])) continue;
+    ++rep.selected;
+    const fs::path dir = out / "runs" / runs[i].id;
+    if (opt.resume && !readMeta(dir).is_null()) {
+      ++rep.skipped;
+      continue;
+    }
+    todo.push_back(i);
+  }
+  // Leftovers of killed runs (ours and others') are never mistaken for results.
+  const std::string my_tmp_suffix = ".tmp." + std::to_string(getpid());
+  for (const auto& e : fs::directory_iterator(out / "runs")) {
+    const std::string name = e.path().filename().string();
+    const size_t pos = name.find(".tmp.");
+    if (pos == std::string::npos) continue;
+    const pid_t pid = static_cast<pid_t>(std::atol(name.c_str() + pos + 5));
+    if (pid > 0 && kill(pid, 0) == 0 && name.substr(pos) != my_tmp_suffix) continue;  // a live concurrent shard
+    fs::remove_all(e.path(), ec);
+  }
+
+  int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(todo.size(), 1))));
+  std::atomic<size_t> next{0}, done{0};
+  std::atomic<size_t> failed{0};
+  const long exit_after = exitAfterRuns();
+  Progress progress(todo.size());
+  auto worker = [&]() {
+    for (size_t k; (k = next++) < todo.size();) {
+      const SweepRun& r = runs[todo[k]];
+      const fs::path final_dir = out / "runs" / r.id;
+      const fs::path tmp_dir = out / "runs" / (r.id + my_tmp_suffix);
+      fs::remove_all(tmp_dir);
+      fs::create_directories(tmp_dir);
+      ordered_json sm;
+      sm["run_index"] = r.index;
+      sm["run_id"] = r.id;
+      ordered_json values = ordered_json::array();
+      for (const auto& kv : r.params) values.push_back(kv.second);
+      sm["values"] = values;
+      ordered_json paths = ordered_json::array();
+      for (const auto& kv : r.params) paths.push_back(kv.first);
+      sm["parameters"] = paths;
+      RunOptions ro;
+      ro.sweep_meta_json = sm.dump();
+      RunOutcome oc;
+      try {
+        oc = runExperiment(configs[todo[k]], tmp_dir.string(), ro);
+      } catch (const std::exception& e) {
+        // a run that cannot even start is a failed run, listed with its reason
+        ordered_json meta;
+        meta["run_index"] = r.index;
+        meta["run_id"] = r.id;
+        meta["sweep"] = sm;
+        meta["status"] = "failed";
+        meta["t_end_s"] = 0.0;
+        meta["reason"] = e.what();
+        meta["metrics"] = ordered_json::object();
+        writeFileAtomic((tmp_dir / "meta.json").string(), meta.dump(2) + "\n");
+        oc.ok = false;
+      }
+      if (!oc.ok) ++failed;
+      fs::remove_all(final_dir);
+      fs::rename(tmp_dir, final_dir);
+      const size_t d = ++done;
+      if (exit_after >= 0 && static_cast<long>(d) >= exit_after) std::_Exit(75);
+      progress.tick(d);
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 0; t < jobs; ++t) pool.emplace_back(worker);
+  for (auto& t : pool) t.join();
+  rep.ran = done;
+  rep.failed = failed;
+
+  std::map<int, ordered_json> metas;
+  for (const auto& r : runs) {
+    ordered_json m = readMeta(out / "runs" / r.id);
+    if (!m.is_null()) metas[r.index] = m;
+  }
+  writeSummary(sweep, metas, out);
+  return rep;
+}
+
+size_t mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
+  if (dirs.empty()) throw std::runtime_error("merge: no sweep directories given");
+  ordered_json sweep;
+  std::map<int, ordered_json> metas;
+  for (const auto& d : dirs) {
+    const fs::path sf = fs::path(d) / "sweep.json";
+    std::error_code ec;
+    if (!fs::exists(sf, ec)) throw std::runtime_error(d + ": no sweep.json (not a sweep output directory)");
+    const ordered_json s = ordered_json::parse(readFile(sf.string()));
+    if (sweep.is_null()) sweep = s;
+    else if (s["runs"] != sweep["runs"])
+      throw std::runtime_error(d + ": holds a different sweep than " + dirs.front());
+    for (const auto& r : s["runs"]) {
+      ordered_json m = readMeta(fs::path(d) / "runs" / r["id"].get<std::string>());
+      if (!m.is_null()) metas[r["index"].get<int>()] = m;
+    }
+  }
+  fs::create_directories(out_dir);
+  if (!fs::exists(fs::path(out_dir) / "sweep.json"))
+    writeFileAtomic((fs::path(out_dir) / "sweep.json").string(), sweep.dump(2) + "\n");
+  writeSummary(sweep, metas, out_dir);
+  return sweep["runs"].size() - metas.size();
+}
+
+}  // namespace handsim

@@ -1,0 +1,41 @@
+// `handsim sweep` and `handsim merge`: parallel, resumable, shardable sweeps.
+//
+// Layout of DIR: sweep.json (the expanded sweep), runs/<id>/{trajectory.csv,
+// meta.json} per finished run, summary.csv. A run is built in
+// runs/<id>.tmp.<pid>/ and renamed to runs/<id>/ when complete, so a killed
+// sweep leaves no directory that looks finished; --resume skips finished runs.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "experiments/sweep.h"
+
+namespace handsim {
+
+struct SweepOptions {
+  std::string out_dir = "sweep_out";
+  int jobs = 0;                  ///< 0: all cores
+  std::optional<Shard> shard;
+  bool resume = false;
+  bool yes = false;              ///< allow sweeps above max_runs_without_yes
+  size_t max_runs_without_yes = 10000;
+};
+
+struct SweepReport {
+  size_t total = 0;     ///< runs in the whole sweep
+  size_t selected = 0;  ///< runs in this shard
+  size_t ran = 0, skipped = 0, failed = 0;
+};
+
+/// Runs (this shard of) the sweep in `config_path`. Every run's config is
+/// validated before anything is written (throws ConfigError). Failed runs do
+/// not stop the others; they are listed in summary.csv with their reason.
+SweepReport runSweep(const std::string& config_path, const SweepOptions& options);
+
+/// Rebuilds summary.csv in out_dir from the finished runs found in `dirs`
+/// (shards of one sweep). Returns the number of runs missing (0: complete).
+/// Throws std::runtime_error if the dirs hold different sweeps.
+size_t mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir);
+
+}  // namespace handsim
