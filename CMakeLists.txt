@@ -26,7 +26,7 @@ find_package(SUNDIALS REQUIRED)
 find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
-find_package(Qhull QUIET)
+find_package(Qhull REQUIRED)
 
 include(cmake/handsim_warnings.cmake)
 

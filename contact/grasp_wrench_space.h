@@ -1,0 +1,110 @@
+// Grasp wrench space (GWS) and the GraspIt! quality measures (Miller & Allen,
+// seed 000; Ferrari & Canny 1992; reference README §3).
+// L1 GWS: W = ConvexHull(all contacts' unit-normal-force edge wrenches) in 6-D,
+// computed with Qhull (reentrant C++ API). Half-space form: a_k . w + b_k <= 0
+// inside, a_k the unit outward facet normal, b_k its offset (Qhull convention).
+// Wrenches are dimensionless: force per unit total normal force, torque / rho
+// (contact/friction_cone.h).
+#pragma once
+#include <Eigen/Dense>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "contact/friction_cone.h"
+
+namespace handsim {
+
+/// Quality of one grasp.
+///
+/// Sign convention (chosen here, documented for issue 6): `epsilon` is never
+/// negative. It is the distance from the origin to the nearest facet when the
+/// grasp is force closure, and exactly 0 when it is not. The signed value is
+/// kept in `min_facet_margin` = min_k(-b_k): positive inside (then equal to
+/// epsilon), negative when the origin is outside a full-dimensional hull (its
+/// magnitude is the largest facet-plane violation), 0 for a degenerate hull.
+struct GwsResult {
+  bool force_closure = false;  ///< origin strictly inside W (margin > kForceClosureTolerance)
+  double epsilon = 0.0;        ///< GraspIt! eps: min_k(-b_k) if force closure, else 0
+  double min_facet_margin = 0.0;  ///< signed min_k(-b_k); 0 when degenerate
+  double volume = 0.0;         ///< GraspIt! v: 6-D hull volume; 0 when degenerate
+  Wrench6 worst_direction = Wrench6::Zero();  ///< unit outward normal of the nearest facet
+  int num_wrenches = 0;        ///< generating points given to the hull
+  int num_facets = 0;          ///< facets of the (triangulated) hull
+  int affine_rank = 0;         ///< dimension of the wrench set's affine hull (6 = full)
+  std::string degenerate_reason;  ///< non-empty when the hull is not full-dimensional or Qhull failed
+};
+
+/// The hull itself (for projections and plotting) plus its quality.
+struct GraspWrenchSpace {
+  Wrench6Set wrenches;                          ///< generating points (columns)
+  Eigen::Matrix<double, 6, Eigen::Dynamic> facet_normals;  ///< unit outward a_k (columns)
+  Eigen::VectorXd facet_offsets;                ///< b_k: a_k . w + b_k <= 0 inside
+  GwsResult quality;
+};
+
+/// Origin counts as strictly inside when min_k(-b_k) exceeds this (wrenches are O(1)).
+constexpr double kForceClosureTolerance = 1e-9;
+/// Singular values of the centred wrench set below this (relative to max(1, s_max))
+/// count as zero when computing the affine rank.
+constexpr double kWrenchRankTolerance = 1e-9;
+
+/// Convex hull of arbitrary 6-D points (columns) and the measures above:
+/// force closure iff 0 in int W; eps = min_k(-b_k); v = vol(W); worst direction
+/// = a_k of the nearest facet. Never throws on degenerate input (fewer than 7
+/// points, affine rank < 6, duplicates): those return force_closure = false,
+/// epsilon = volume = 0 and a degenerate_reason. Qhull errors (orgQhull::QhullError)
+/// are caught; the hull is retried with joggled input ("QJ") before giving up.
+/// Throws std::invalid_argument only if a wrench is not finite.
+GraspWrenchSpace computeGwsFromWrenches(const Wrench6Set& wrenches);
+
+/// L1 GWS of a grasp: computeGwsFromWrenches(graspEdgeWrenches(...)).
+/// Throws std::invalid_argument on bad contacts (mu < 0, non-unit normal,
+/// num_edges < 3) or max_radius_m <= 0 (see contact/friction_cone.h).
+GraspWrenchSpace computeL1Gws(const std::vector<GraspContact>& contacts,
+                              const Eigen::Vector3d& p_OCog, double max_radius_m,
+                              int num_edges = kDefaultConeEdges);
+
+/// Quality only: computeL1Gws(...).quality.
+GwsResult evaluateGrasp(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& p_OCog,
+                        double max_radius_m, int num_edges = kDefaultConeEdges);
+
+/// Generating points of the L-infinity GWS (Ferrari & Canny 1992: every normal
+/// force <= 1): the Minkowski sum over contacts of conv({0} U edge wrenches),
+/// i.e. every sum taking, per contact, either nothing or one edge wrench
+/// ((m+1)^k points for k contacts). W_L1 is a subset of W_Linf, which is a
+/// subset of k W_L1, so eps_L1 <= eps_Linf <= k eps_L1. Throws
+/// std::invalid_argument if the count exceeds max_points, or as graspEdgeWrenches.
+Wrench6Set linfGraspWrenches(const std::vector<GraspContact>& contacts,
+                             const Eigen::Vector3d& p_OCog, double max_radius_m,
+                             int num_edges = kDefaultConeEdges, long max_points = 200000);
+
+/// L-infinity GWS: computeGwsFromWrenches(linfGraspWrenches(...)).
+GraspWrenchSpace computeLinfGws(const std::vector<GraspContact>& contacts,
+                                const Eigen::Vector3d& p_OCog, double max_radius_m,
+                                int num_edges = kDefaultConeEdges);
+
+/// A 3-D convex polytope for display: vertices and outward-oriented triangles
+/// (indices into vertices).
+struct Polytope3 {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::array<int, 3>> triangles;
+  std::string empty_reason;  ///< non-empty when no polytope could be built
+  bool empty() const { return vertices.empty(); }
+};
+
+/// Force-space slice of the GWS at fixed (scaled) torque tau0:
+///   P = { f : a_k,f . f + (a_k,tau . tau0 + b_k) <= 0 for all k },
+/// computed by half-space intersection through the dual hull with f = 0 as the
+/// interior point (Qhull). f = 0 must be strictly inside P: true for tau0 = 0 of
+/// a force-closure grasp, and for tau0 = the torque part of eps * worst_direction
+/// unless the worst wrench is a pure torque. Otherwise, or for a degenerate GWS,
+/// returns an empty polytope with empty_reason set. Never throws.
+Polytope3 forceSpaceSlice(const GraspWrenchSpace& gws,
+                          const Eigen::Vector3d& torque_fixed = Eigen::Vector3d::Zero());
+
+/// Torque-space slice (scaled torques tau / rho) at fixed force f0; as forceSpaceSlice.
+Polytope3 torqueSpaceSlice(const GraspWrenchSpace& gws,
+                           const Eigen::Vector3d& force_fixed = Eigen::Vector3d::Zero());
+
+}  // namespace handsim

@@ -1,0 +1,384 @@
+// L1 grasp wrench space, force closure, eps and volume (contact/grasp_wrench_space.h)
+// against independent oracles: polytopes with known volume and inradius,
+// grasp theory on a sphere, a brute-force facet enumeration that does not use
+// Qhull, the support function, and rigid-motion / duplication / mu invariances.
+#include "contact/grasp_wrench_space.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace handsim {
+namespace {
+
+constexpr double kOracleTol = 1e-6;      // eps vs an independent computation (issue 6)
+constexpr double kInvarianceTol = 1e-9;  // same hull up to round-off (relative)
+constexpr double kRoundOffTol = 1e-10;   // Qhull plane/volume round-off on O(1) data
+constexpr double kSupportTol = 1e-9;     // "all points on one side" in the facet enumeration
+constexpr double kSphereRadius_m = 0.04;
+
+// A point contact on a sphere (centre c, radius R) in unit direction d from
+// the centre: p = c + R d, inward normal n = -d.
+GraspContact sphereContact(const Eigen::Vector3d& c, const Eigen::Vector3d& d, double mu) {
+  GraspContact k;
+  k.p_O = c + kSphereRadius_m * d.normalized();
+  k.n_O = -d.normalized();
+  k.mu = mu;
+  return k;
+}
+
+std::vector<Eigen::Vector3d> equator120() {
+  std::vector<Eigen::Vector3d> d;
+  for (int i = 0; i < 3; ++i) {
+    const double a = 2.0 * M_PI * i / 3.0;
+    d.emplace_back(std::cos(a), std::sin(a), 0.0);
+  }
+  return d;
+}
+
+std::vector<Eigen::Vector3d> tetrahedron() {
+  return {Eigen::Vector3d(1, 1, 1).normalized(), Eigen::Vector3d(1, -1, -1).normalized(),
+          Eigen::Vector3d(-1, 1, -1).normalized(), Eigen::Vector3d(-1, -1, 1).normalized()};
+}
+
+std::vector<GraspContact> sphereGrasp(const std::vector<Eigen::Vector3d>& dirs, double mu) {
+  std::vector<GraspContact> g;
+  for (const Eigen::Vector3d& d : dirs) g.push_back(sphereContact(Eigen::Vector3d::Zero(), d, mu));
+  return g;
+}
+
+// Independent oracle (no Qhull): every facet of a full-dimensional 6-D polytope
+// is spanned by 6 affinely independent generating points, and a hyperplane
+// through 6 such points is a facet plane iff all points lie on one side. So the
+// distance from an interior origin to the boundary is the minimum |b| over those
+// hyperplanes. The normal through w0..w5 is the generalised cross product of
+// (w1-w0, ..., w5-w0): a_k = (-1)^k det(D without column k).
+double bruteForceEpsilon(const Wrench6Set& W) {
+  const int n = static_cast<int>(W.cols());
+  double best = std::numeric_limits<double>::infinity();
+  std::vector<int> idx = {0, 1, 2, 3, 4, 5};
+  while (true) {
+    Eigen::Matrix<double, 5, 6> D;
+    for (int r = 0; r < 5; ++r) D.row(r) = (W.col(idx[r + 1]) - W.col(idx[0])).transpose();
+    Wrench6 a;
+    for (int k = 0; k < 6; ++k) {
+      Eigen::Matrix<double, 5, 5> minor;
+      int cc = 0;
+      for (int c = 0; c < 6; ++c) {
+        if (c != k) minor.col(cc++) = D.col(c);
+      }
+      a(k) = ((k % 2) ? -1.0 : 1.0) * minor.determinant();
+    }
+    if (a.norm() > 1e-10) {
+      a.normalize();
+      const double b = a.dot(W.col(idx[0]));
+      const Eigen::VectorXd s = (a.transpose() * W).transpose().array() - b;
+      if (s.maxCoeff() <= kSupportTol || s.minCoeff() >= -kSupportTol) best = std::min(best, std::abs(b));
+    }
+    // next 6-subset in lexicographic order
+    int i = 5;
+    while (i >= 0 && idx[i] == n - 6 + i) --i;
+    if (i < 0) break;
+    ++idx[i];
+    for (int j = i + 1; j < 6; ++j) idx[j] = idx[j - 1] + 1;
+  }
+  return best;
+}
+
+// Support function h(u) = max_i u . w_i; for an interior origin the distance to
+// the boundary is min over unit u of h(u), attained at the nearest facet normal.
+double support(const Wrench6Set& W, const Wrench6& u) { return (u.transpose() * W).maxCoeff(); }
+
+Eigen::Matrix3d randomRotation(std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::Quaterniond q(g(rng), g(rng), g(rng), g(rng));
+  return q.normalized().toRotationMatrix();
+}
+
+void expectNotForceClosure(const GwsResult& q) {
+  EXPECT_FALSE(q.force_closure);
+  EXPECT_EQ(q.epsilon, 0.0);
+}
+
+TEST(GraspWrenchSpace, CrossPolytopeHasKnownVolumeAndInradius) {
+  // conv(+-e_i) in 6-D: volume 2^6 / 6!, inradius 1 / sqrt(6), every facet at that distance.
+  Wrench6Set W(6, 12);
+  W << Eigen::Matrix<double, 6, 6>::Identity(), -Eigen::Matrix<double, 6, 6>::Identity();
+  const GraspWrenchSpace gws = computeGwsFromWrenches(W);
+  EXPECT_TRUE(gws.quality.force_closure);
+  EXPECT_NEAR(gws.quality.epsilon, 1.0 / std::sqrt(6.0), kRoundOffTol);
+  EXPECT_NEAR(gws.quality.volume, 64.0 / 720.0, kRoundOffTol);
+  EXPECT_NEAR(bruteForceEpsilon(W), 1.0 / std::sqrt(6.0), kRoundOffTol);
+}
+
+TEST(GraspWrenchSpace, HypercubeHasKnownVolumeAndInradius) {
+  // [-1, 1]^6 (64 vertices): volume 64, inradius 1.
+  Wrench6Set W(6, 64);
+  for (int v = 0; v < 64; ++v) {
+    for (int k = 0; k < 6; ++k) W(k, v) = (v >> k & 1) ? 1.0 : -1.0;
+  }
+  const GraspWrenchSpace gws = computeGwsFromWrenches(W);
+  EXPECT_TRUE(gws.quality.force_closure);
+  EXPECT_NEAR(gws.quality.epsilon, 1.0, kRoundOffTol);
+  EXPECT_NEAR(gws.quality.volume, 64.0, 1e-9);
+  EXPECT_NEAR(std::abs(gws.quality.worst_direction.maxCoeff()) +
+                  std::abs(gws.quality.worst_direction.minCoeff()),
+              1.0, kRoundOffTol);  // a coordinate axis
+}
+
+TEST(GraspWrenchSpace, FrictionlessSphereGraspsAreNeverForceClosure) {
+  // Every normal passes through the centre, so all torques vanish: rank <= 3.
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<std::vector<Eigen::Vector3d>> grasps = {equator120(), tetrahedron()};
+  std::vector<Eigen::Vector3d> many;
+  for (int i = 0; i < 20; ++i) many.emplace_back(g(rng), g(rng), g(rng));
+  grasps.push_back(many);
+  for (const auto& dirs : grasps) {
+    const GwsResult q = evaluateGrasp(sphereGrasp(dirs, 0.0), Eigen::Vector3d::Zero(),
+                                      kSphereRadius_m);
+    expectNotForceClosure(q);
+    EXPECT_EQ(q.volume, 0.0);
+    EXPECT_LE(q.affine_rank, 3);
+    EXPECT_FALSE(q.degenerate_reason.empty());
+  }
+}
+
+TEST(GraspWrenchSpace, AntipodalPairIsNotForceClosureIn6D) {
+  // Both contacts lie on the x axis through the centre: (p - c) x f has no x
+  // component for any f, so no torque about the axis can be resisted.
+  const std::vector<GraspContact> g =
+      sphereGrasp({Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0)}, 0.8);
+  const GraspWrenchSpace gws = computeL1Gws(g, Eigen::Vector3d::Zero(), kSphereRadius_m);
+  EXPECT_NEAR(gws.wrenches.row(3).cwiseAbs().maxCoeff(), 0.0, kRoundOffTol);
+  expectNotForceClosure(gws.quality);
+  EXPECT_EQ(gws.quality.volume, 0.0);
+  EXPECT_EQ(gws.quality.affine_rank, 5);
+}
+
+// Three frictional contacts at 120 deg on the equator ARE force closure (theory):
+// the normals n_i = -d_i sum to zero, so a common squeeze lambda n_i lies strictly
+// inside every friction cone and balances; and the grasp map has rank 6:
+// in-plane normal forces give (f_x, f_y), in-plane tangential forces give tau_z,
+// and the three vertical tangential forces z_i give (f_z, tau_x, tau_y) =
+// (sum z_i, R sum z_i sin a_i, -R sum z_i cos a_i), invertible for a_i = 0, 120,
+// 240 deg. Full rank plus a strictly interior internal force = force closure
+// for any mu > 0. The pyramid's edges contain the normal in their interior, so
+// the linearised cone is force closure too.
+TEST(GraspWrenchSpace, ThreeContactsAt120DegreesWithFrictionAreForceClosure) {
+  const std::vector<GraspContact> g = sphereGrasp(equator120(), 0.5);
+  const GraspWrenchSpace gws = computeL1Gws(g, Eigen::Vector3d::Zero(), kSphereRadius_m);
+  const GwsResult& q = gws.quality;
+  ASSERT_TRUE(q.force_closure) << q.degenerate_reason;
+  EXPECT_EQ(q.num_wrenches, 24);
+  EXPECT_GT(q.volume, 0.0);
+  EXPECT_NEAR(q.epsilon, bruteForceEpsilon(gws.wrenches), kOracleTol);
+  // support function: h(worst) = eps, and h(u) >= eps for every direction u
+  EXPECT_NEAR(q.worst_direction.norm(), 1.0, kRoundOffTol);
+  EXPECT_NEAR(support(gws.wrenches, q.worst_direction), q.epsilon, kRoundOffTol);
+  std::mt19937 rng(11);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  double h_min = std::numeric_limits<double>::infinity();
+  for (int s = 0; s < 20000; ++s) {
+    Wrench6 u;
+    for (int k = 0; k < 6; ++k) u(k) = n01(rng);
+    h_min = std::min(h_min, support(gws.wrenches, u.normalized()));
+  }
+  EXPECT_GE(h_min, q.epsilon - kRoundOffTol);
+}
+
+TEST(GraspWrenchSpace, TetrahedralContactsWithFrictionAreForceClosure) {
+  const std::vector<GraspContact> g = sphereGrasp(tetrahedron(), 0.3);
+  const GwsResult q8 = evaluateGrasp(g, Eigen::Vector3d::Zero(), kSphereRadius_m, 8);
+  EXPECT_TRUE(q8.force_closure);
+  const GraspWrenchSpace gws5 = computeL1Gws(g, Eigen::Vector3d::Zero(), kSphereRadius_m, 5);
+  ASSERT_TRUE(gws5.quality.force_closure);
+  EXPECT_NEAR(gws5.quality.epsilon, bruteForceEpsilon(gws5.wrenches), kOracleTol);
+}
+
+TEST(GraspWrenchSpace, FullRankGraspFromOneSideIsNotForceClosure) {
+  // Three contacts below the equator all push upward (n_z > 0) with small
+  // friction: no downward force is possible, origin outside a 6-D hull.
+  std::vector<Eigen::Vector3d> dirs;
+  for (int i = 0; i < 3; ++i) {
+    const double a = 2.0 * M_PI * i / 3.0;
+    dirs.emplace_back(0.6 * std::cos(a), 0.6 * std::sin(a), -0.8);
+  }
+  const GwsResult q = evaluateGrasp(sphereGrasp(dirs, 0.2), Eigen::Vector3d::Zero(), kSphereRadius_m);
+  EXPECT_EQ(q.affine_rank, 6);
+  EXPECT_TRUE(q.degenerate_reason.empty()) << q.degenerate_reason;
+  expectNotForceClosure(q);
+  EXPECT_LT(q.min_facet_margin, 0.0);
+  EXPECT_GT(q.volume, 0.0);
+}
+
+TEST(GraspWrenchSpace, RigidMotionOfTheWholeGraspLeavesMeasuresUnchanged) {
+  const Eigen::Vector3d c(0.01, -0.02, 0.03);
+  std::vector<GraspContact> g;
+  std::mt19937 rng(3);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  for (const Eigen::Vector3d& d : tetrahedron()) {
+    // a perturbed tetrahedral grasp: force closure, no symmetry to hide errors
+    const Eigen::Vector3d d_perturbed = d + 0.2 * Eigen::Vector3d(n01(rng), n01(rng), n01(rng));
+    GraspContact k = sphereContact(c, d_perturbed, 0.4);
+    k.t1_O = frictionTangentBasis(k.n_O, Eigen::Vector3d::Zero()).col(0);
+    g.push_back(k);
+  }
+  const GwsResult q0 = evaluateGrasp(g, c, kSphereRadius_m);
+  ASSERT_TRUE(q0.force_closure);
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::Matrix3d R = randomRotation(rng);
+    const Eigen::Vector3d t(n01(rng), n01(rng), n01(rng));
+    std::vector<GraspContact> moved = g;
+    for (GraspContact& k : moved) {
+      k.p_O = R * k.p_O + t;
+      k.n_O = R * k.n_O;
+      k.t1_O = R * k.t1_O;  // the pyramid turns with the grasp
+    }
+    const GwsResult q = evaluateGrasp(moved, R * c + t, kSphereRadius_m);
+    EXPECT_TRUE(q.force_closure);
+    EXPECT_NEAR(q.epsilon, q0.epsilon, kInvarianceTol * q0.epsilon);
+    EXPECT_NEAR(q.volume, q0.volume, kInvarianceTol * q0.volume);
+  }
+}
+
+TEST(GraspWrenchSpace, DuplicatingAContactLeavesMeasuresUnchanged) {
+  std::vector<GraspContact> g = sphereGrasp(equator120(), 0.5);
+  const GwsResult q0 = evaluateGrasp(g, Eigen::Vector3d::Zero(), kSphereRadius_m);
+  g.push_back(g[1]);
+  const GwsResult q = evaluateGrasp(g, Eigen::Vector3d::Zero(), kSphereRadius_m);
+  EXPECT_EQ(q.num_wrenches, 32);
+  EXPECT_NEAR(q.epsilon, q0.epsilon, kInvarianceTol * q0.epsilon);
+  EXPECT_NEAR(q.volume, q0.volume, kInvarianceTol * q0.volume);
+}
+
+TEST(GraspWrenchSpace, IncreasingMuNeverLowersEpsilon) {
+  // n lies in the hull of the edges, so the mu1 edges lie in the hull of the
+  // mu2 > mu1 edges: the hulls are nested and eps cannot drop.
+  for (const auto& dirs : {equator120(), tetrahedron()}) {
+    double previous = 0.0;
+    for (double mu : {0.05, 0.1, 0.2, 0.4, 0.8, 1.6}) {
+      const GwsResult q = evaluateGrasp(sphereGrasp(dirs, mu), Eigen::Vector3d::Zero(),
+                                        kSphereRadius_m);
+      EXPECT_TRUE(q.force_closure) << "mu = " << mu;
+      EXPECT_GE(q.epsilon, previous - kRoundOffTol) << "mu = " << mu;
+      previous = q.epsilon;
+    }
+  }
+}
+
+TEST(GraspWrenchSpace, DegenerateInputsAreNotForceClosureWithoutThrowing) {
+  const Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  // no contacts, one contact, 6 wrenches
+  std::vector<Wrench6Set> inputs = {graspEdgeWrenches({}, c, kSphereRadius_m),
+                                    graspEdgeWrenches(sphereGrasp(equator120(), 0.5), c,
+                                                      kSphereRadius_m).leftCols(8),
+                                    Wrench6Set::Identity(6, 6)};
+  // 20 copies of one wrench; points in a 5-D subspace; coplanar (2-D) points
+  inputs.push_back(Wrench6Set::Ones(6, 20));
+  Wrench6Set flat = Wrench6Set::Random(6, 30);
+  flat.row(2).setZero();
+  inputs.push_back(flat);
+  Wrench6Set planar = Wrench6Set::Zero(6, 30);
+  planar.topRows(2) = Eigen::MatrixXd::Random(2, 30);
+  inputs.push_back(planar);
+  for (const Wrench6Set& W : inputs) {
+    GraspWrenchSpace gws;
+    ASSERT_NO_THROW(gws = computeGwsFromWrenches(W));
+    expectNotForceClosure(gws.quality);
+    EXPECT_EQ(gws.quality.volume, 0.0);
+    EXPECT_FALSE(gws.quality.degenerate_reason.empty());
+    EXPECT_TRUE(forceSpaceSlice(gws).empty());
+  }
+}
+
+TEST(GraspWrenchSpace, NonFiniteWrenchAndBadContactsThrow) {
+  Wrench6Set W = Wrench6Set::Random(6, 10);
+  W(3, 4) = NAN;
+  EXPECT_THROW(computeGwsFromWrenches(W), std::invalid_argument);
+  std::vector<GraspContact> g = sphereGrasp(equator120(), 0.5);
+  g[2].mu = -0.5;
+  try {
+    evaluateGrasp(g, Eigen::Vector3d::Zero(), kSphereRadius_m);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("mu"), std::string::npos) << e.what();
+  }
+}
+
+// Each vertex must satisfy every sliced half-space and lie on at least 3 of them;
+// triangles must face away from the interior point 0.
+void expectValidSlice(const GraspWrenchSpace& gws, const Polytope3& P, int free_start,
+                      const Eigen::Vector3d& fixed) {
+  ASSERT_FALSE(P.empty()) << P.empty_reason;
+  ASSERT_GE(P.vertices.size(), 4u);
+  ASSERT_GE(P.triangles.size(), 4u);
+  const int fixed_start = 3 - free_start;
+  for (const Eigen::Vector3d& v : P.vertices) {
+    int active = 0;
+    for (Eigen::Index k = 0; k < gws.facet_offsets.size(); ++k) {
+      const double g = gws.facet_normals.col(k).segment<3>(free_start).dot(v) +
+                       gws.facet_normals.col(k).segment<3>(fixed_start).dot(fixed) +
+                       gws.facet_offsets(k);
+      EXPECT_LE(g, 1e-9);
+      active += std::abs(g) < 1e-8 ? 1 : 0;
+    }
+    EXPECT_GE(active, 3);
+  }
+  for (const auto& t : P.triangles) {
+    const Eigen::Vector3d& a = P.vertices[t[0]];
+    const Eigen::Vector3d n = (P.vertices[t[1]] - a).cross(P.vertices[t[2]] - a);
+    EXPECT_GT(n.dot(a), 0.0);  // outward: 0 is inside
+  }
+}
+
+TEST(GraspWrenchSpace, ForceSliceOfCrossPolytopeIsTheOctahedron) {
+  Wrench6Set W(6, 12);
+  W << Eigen::Matrix<double, 6, 6>::Identity(), -Eigen::Matrix<double, 6, 6>::Identity();
+  const GraspWrenchSpace gws = computeGwsFromWrenches(W);
+  const Polytope3 P = forceSpaceSlice(gws);
+  ASSERT_EQ(P.vertices.size(), 6u) << P.empty_reason;
+  for (const Eigen::Vector3d& v : P.vertices) {
+    EXPECT_NEAR(v.cwiseAbs().sum(), 1.0, kRoundOffTol);
+    EXPECT_NEAR(v.cwiseAbs().maxCoeff(), 1.0, kRoundOffTol);
+  }
+  EXPECT_EQ(P.triangles.size(), 8u);
+  expectValidSlice(gws, P, 0, Eigen::Vector3d::Zero());
+}
+
+TEST(GraspWrenchSpace, ForceAndTorqueSlicesOfASphereGrasp) {
+  const GraspWrenchSpace gws =
+      computeL1Gws(sphereGrasp(equator120(), 0.5), Eigen::Vector3d::Zero(), kSphereRadius_m);
+  ASSERT_TRUE(gws.quality.force_closure);
+  expectValidSlice(gws, forceSpaceSlice(gws), 0, Eigen::Vector3d::Zero());
+  expectValidSlice(gws, torqueSpaceSlice(gws), 3, Eigen::Vector3d::Zero());
+  // slice through the nearest facet point eps * u: that point's force part is in it
+  const Wrench6 w_star = gws.quality.epsilon * gws.quality.worst_direction;
+  const Eigen::Vector3d tau_star = w_star.tail<3>();
+  if (w_star.head<3>().norm() > 1e-6) {
+    const Polytope3 P = forceSpaceSlice(gws, tau_star);
+    expectValidSlice(gws, P, 0, tau_star);
+  }
+}
+
+TEST(GraspWrenchSpace, LinfSpaceBracketsL1Epsilon) {
+  // W_L1 subset W_Linf subset k W_L1 (k contacts), so eps_L1 <= eps_Linf <= k eps_L1.
+  const std::vector<GraspContact> g = sphereGrasp(equator120(), 0.5);
+  const GwsResult l1 = evaluateGrasp(g, Eigen::Vector3d::Zero(), kSphereRadius_m, 4);
+  const GwsResult linf = computeLinfGws(g, Eigen::Vector3d::Zero(), kSphereRadius_m, 4).quality;
+  ASSERT_TRUE(linf.force_closure);
+  EXPECT_EQ(linf.num_wrenches, 5 * 5 * 5);
+  EXPECT_GE(linf.epsilon, l1.epsilon - kRoundOffTol);
+  EXPECT_LE(linf.epsilon, 3.0 * l1.epsilon + kRoundOffTol);
+  EXPECT_THROW(linfGraspWrenches(sphereGrasp(tetrahedron(), 0.5), Eigen::Vector3d::Zero(),
+                                 kSphereRadius_m, 8, 1000),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace handsim
