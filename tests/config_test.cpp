@@ -1,0 +1,136 @@
+// Config schema: defaults, units, and errors that name file, line and key.
+#include "experiments/config.h"
+
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+using namespace handsim;
+
+namespace {
+
+// Each test writes its own file (ctest runs test cases in parallel processes).
+struct TempConfig {
+  explicit TempConfig(const std::string& text)
+      : path(testing::TempDir() + "/" + testing::UnitTest::GetInstance()->current_test_info()->name() +
+             ".config_test_tmp.yaml") {
+    std::ofstream(path) << text;
+  }
+  ~TempConfig() { std::remove(path.c_str()); }
+  std::string path;
+};
+
+std::string errorOf(const std::string& text) {
+  TempConfig c(text);
+  try {
+    loadConfig(c.path);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const std::string kHand = "hand:\n  urdf: " + std::string(HANDSIM_SOURCE_DIR) + "/model/hands/planar_finger.urdf\n";
+
+}  // namespace
+
+TEST(Config, DefaultsAndUnits) {
+  TempConfig c(kHand + "initial:\n  q_deg: {j1: 90}\ncontroller:\n  targets_deg: {j2: 45}\n  target_mm: {link: tip, xyz: [10, 20, 30]}\n");
+  const Config cfg = loadConfig(c.path);
+  EXPECT_NE(cfg.hand.urdf.find("model/hands/planar_finger.urdf"), std::string::npos);
+  EXPECT_TRUE(cfg.hand.coupled);
+  EXPECT_DOUBLE_EQ(cfg.initial_q_rad.at("j1"), M_PI / 2);
+  EXPECT_DOUBLE_EQ(cfg.controller.targets_rad.at("j2"), M_PI / 4);
+  EXPECT_DOUBLE_EQ((*cfg.controller.target_xyz_m)[2], 0.030);
+  EXPECT_EQ(cfg.integrator.name, "cvode");
+  EXPECT_DOUBLE_EQ(cfg.hand.gravity_m_per_s2[2], -9.80665);
+  EXPECT_FALSE(cfg.sweep.present);
+  // the resolved config (with defaults) round-trips to JSON
+  EXPECT_NE(configToJson(cfg).find("\"time_constant_s\": 0.1"), std::string::npos);
+}
+
+TEST(Config, UnknownKeyNamesLineAndNearestKey) {
+  const std::string msg = errorOf(kHand + "controller:\n  kind: joint_ct\n  omega_n_rad_per_sec: 20\n");
+  EXPECT_NE(msg.find(".config_test_tmp.yaml:5:"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("controller.omega_n_rad_per_sec"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("did you mean 'omega_n_rad_per_s'"), std::string::npos) << msg;
+  const std::string top = errorOf(kHand + "duraton_s: 2\n");
+  EXPECT_NE(top.find("did you mean 'duration_s'"), std::string::npos) << top;
+}
+
+TEST(Config, WrongTypeAndUnitNameTheKey) {
+  const std::string msg = errorOf(kHand + "duration_s: two\n");
+  EXPECT_NE(msg.find("duration_s"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("expected a number"), std::string::npos) << msg;
+  const std::string vec = errorOf(kHand + "hand2: 1\n");
+  EXPECT_NE(vec.find("did you mean 'hand'"), std::string::npos) << vec;
+  const std::string list = errorOf(kHand + "controller:\n  target_mm: {link: tip, xyz: [1, 2]}\n");
+  EXPECT_NE(list.find("controller.target_mm.xyz"), std::string::npos) << list;
+  // degrees where radians were meant is caught by the unit suffix: q_rad is not a key
+  const std::string unit = errorOf(kHand + "initial:\n  q_rad: {j1: 1}\n");
+  EXPECT_NE(unit.find("did you mean 'q_deg'"), std::string::npos) << unit;
+  const std::string kind = errorOf(kHand + "controller:\n  kind: pid\n");
+  EXPECT_NE(kind.find("controller.kind"), std::string::npos) << kind;
+  EXPECT_NE(kind.find("joint_ct"), std::string::npos) << kind;
+}
+
+TEST(Config, MissingFilesAreResolvedAgainstTheConfigFolder) {
+  const std::string msg = errorOf("hand:\n  urdf: no_such_hand.urdf\n");
+  EXPECT_NE(msg.find("hand.urdf"), std::string::npos) << msg;
+  EXPECT_NE(msg.find(testing::TempDir()), std::string::npos) << msg;  // resolved against the config's folder
+  EXPECT_NE(msg.find("no_such_hand.urdf"), std::string::npos) << msg;
+  try {
+    loadConfig("/no/such/config.yaml");
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("/no/such/config.yaml"), std::string::npos);
+  }
+}
+
+TEST(Config, BadContactInputIsRejected) {
+  const std::string neg = errorOf(kHand +
+                                  "objects:\n  - name: wall\n    shape: half_space\n    stiffness_N_per_m: -5\n"
+                                  "contacts:\n  - link: tip\n");
+  EXPECT_NE(neg.find("objects.0.stiffness_N_per_m"), std::string::npos) << neg;
+  const std::string damp = errorOf(kHand +
+                                   "objects:\n  - name: wall\n    damping_N_s_per_m: -1\ncontacts:\n  - link: tip\n");
+  EXPECT_NE(damp.find("objects.0.damping_N_s_per_m"), std::string::npos) << damp;
+  const std::string shape = errorOf(kHand + "objects:\n  - name: b\n    shape: torus\ncontacts:\n  - link: tip\n");
+  EXPECT_NE(shape.find("objects.0.shape"), std::string::npos) << shape;
+  EXPECT_NE(shape.find("'torus'"), std::string::npos) << shape;
+  const std::string nopts = errorOf(kHand + "objects:\n  - name: wall\n");
+  EXPECT_NE(nopts.find("contacts"), std::string::npos) << nopts;
+}
+
+TEST(Config, SweepExpandsValuesRangesAndLogRanges) {
+  TempConfig c(kHand +
+               "sweep:\n  parameters:\n    - path: objects.0.stiffness_N_per_m\n      log_range: {from: 1.0e3, to: 1.0e7, num: 5}\n"
+               "    - path: controller.kp\n      values: [1, 2]\n    - path: duration_s\n      range: {from: 1, to: 2, num: 3}\n");
+  const Config cfg = loadConfig(c.path);
+  ASSERT_TRUE(cfg.sweep.present);
+  ASSERT_EQ(cfg.sweep.parameters.size(), 3u);
+  EXPECT_EQ(cfg.sweep.parameters[0].values.size(), 5u);
+  EXPECT_DOUBLE_EQ(cfg.sweep.parameters[0].values[2].as<double>(), 1e5);
+  EXPECT_DOUBLE_EQ(cfg.sweep.parameters[0].values[4].as<double>(), 1e7);
+  EXPECT_DOUBLE_EQ(cfg.sweep.parameters[2].values[1].as<double>(), 1.5);
+  const std::string zip = errorOf(kHand +
+                                  "sweep:\n  mode: zip\n  parameters:\n    - path: a\n      values: [1, 2]\n"
+                                  "    - path: b\n      values: [1]\n");
+  EXPECT_NE(zip.find("zip"), std::string::npos) << zip;
+}
+
+TEST(Config, SetPathOverridesNestedValues) {
+  YAML::Node root = YAML::Load("a:\n  b: [ {c: 1}, {c: 2} ]\n");
+  setConfigPath(root, "a.b.1.c", YAML::Node("7"));
+  EXPECT_EQ(root["a"]["b"][1]["c"].as<int>(), 7);
+  EXPECT_EQ(root["a"]["b"][0]["c"].as<int>(), 1);
+  setConfigPath(root, "x.y", YAML::Node("3"));
+  EXPECT_EQ(root["x"]["y"].as<int>(), 3);
+  EXPECT_THROW(setConfigPath(root, "a.b.5.c", YAML::Node("1")), ConfigError);
+}
+
+TEST(Config, EditDistance) {
+  EXPECT_EQ(editDistance("kitten", "sitting"), 3);
+  EXPECT_EQ(editDistance("", "abc"), 3);
+  EXPECT_EQ(editDistance("same", "same"), 0);
+}
