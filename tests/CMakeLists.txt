@@ -15,3 +15,4 @@ foreach(src ${HANDSIM_TESTS})
 endforeach()
 
 add_test(NAME layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh ${PROJECT_SOURCE_DIR})
