@@ -195,7 +195,7 @@ def wall_reference(run):
         if abs(n[k]) > 0.999:
             e = np.zeros(3)
             e[k] = 1.0
-            return e, float(p[k]) , f"tip {AXES[k]} (mm)", f"{name} surface ({AXES[k]}e = {p[k] * 1e3:.2f} mm)"
+            return e, float(p[k]), f"tip {AXES[k]} (mm)", f"{name} surface ({AXES[k]}e = {p[k] * 1e3:.2f} mm)"
         d = -n  # into the object
         return d, float(d @ p), "tip position along \u2212n (mm)", f"{name} surface"
     return None
@@ -305,6 +305,16 @@ def auto_figures(run, out_dir, pdf):
     return paths
 
 
+def check_columns(run, figure):
+    """Raises InputError (naming the file) when the run lacks the columns `figure` needs."""
+    if figure is joint_figures and not run.joints():
+        raise hp.InputError(f"{run.csv_path}: no <joint>_q_rad columns (needed for figs. 3-4)")
+    if figure is cartesian_figure and not any(tip_xyz(run, f) is not None for f in run.fingertips()):
+        raise hp.InputError(f"{run.csv_path}: no <finger>_tip_x_m/_y_m/_z_m columns (needed for fig. 5)")
+    if figure is contact_figures and not run.contacts():
+        raise hp.InputError(f"{run.csv_path}: no <contact>_fn_N columns (needed for figs. 6-7)")
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[1],
                                  formatter_class=argparse.RawDescriptionHelpFormatter, epilog=__doc__)
@@ -320,6 +330,8 @@ def main(argv):
     if not jobs:
         ap.error("give at least one of --joint, --cartesian, --contact, --run")
     runs = [(hp.Run(d), f) for d, f in jobs]  # check every input before writing anything
+    for run, f in runs:
+        check_columns(run, f)
     out = a.out or jobs[0][0]
     hp.apply_style()
     for run, f in runs:

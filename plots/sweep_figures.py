@@ -251,6 +251,7 @@ def heatmap_figure(sweep, x_path, y_path, metric, out_dir, pdf):
 
     fig = hp.new_figure(hp.FIGSIZE_SINGLE)
     ax = layout(fig, sweep)
+    ax.grid(False)
     xe, ye = xa.edges(x_log), ya.edges(y_log)
     vals = hp.finite(grid)
     if vals.size and hp.spans_decades(vals, 2):
@@ -289,7 +290,6 @@ def heatmap_figure(sweep, x_path, y_path, metric, out_dir, pdf):
         ax.yaxis.set_minor_locator(mticker.NullLocator())
     ax.set_xlim(xe[0], xe[-1])
     ax.set_ylim(ye[0], ye[-1])
-    ax.grid(False)
     cb = fig.colorbar(mesh, ax=ax)
     cb.set_label(METRICS.get(metric, metric))
     rest = [p for p in sweep.params if p not in (x_path, y_path)]

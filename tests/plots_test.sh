@@ -207,7 +207,7 @@ mkdir -p "$tmp/empty_run"
 expect_error "run dir without trajectory" "trajectory.csv" paper --contact "$tmp/empty_run" --out "$tmp/x"
 expect_error "unknown metric" "no_such_metric" sweepfig "$tmp/sweep" --metric no_such_metric --out "$tmp/x"
 expect_error "unknown --x" "controller.nope" sweepfig "$tmp/sweep" --x controller.nope --out "$tmp/x"
-expect_error "contact figure on a run without contacts" "_fn_N" paper --contact "$tmp/barrett" --out "$tmp/x"
+expect_error "contact figure on a run without contacts" "_fn_N" paper --joint "$tmp/barrett" --contact "$tmp/barrett" --out "$tmp/x"
 [ ! -e "$tmp/x" ] && ok "no output written on bad input" || bad "output written despite bad input"
 
 if [ -n "${PLOTS_TEST_KEEP:-}" ]; then  # keep the figures for a look
