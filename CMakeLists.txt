@@ -38,6 +38,19 @@ file(GLOB HANDSIM_CONTACT_SOURCES CONFIGURE_DEPENDS contact/*.cpp)
 file(GLOB HANDSIM_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS experiments/*.cpp)
 list(FILTER HANDSIM_EXPERIMENTS_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 
+# CVODE lives in a shared library of its own (contact/sundials/cvode_backend.h):
+# Debian's libSimTKmath.so exports the old SUNDIALS 2.x bundled with CPodes
+# (N_VNew_Serial, N_VClone, denseGETRF, ...), whose symbols interpose on
+# SUNDIALS 6's when both are linked. Static SUNDIALS archives + --exclude-libs
+# keep SUNDIALS 6 private to this library.
+add_library(handsim_cvode SHARED contact/sundials/cvode_backend.cpp)
+target_include_directories(handsim_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(handsim_cvode PRIVATE
+  SUNDIALS::cvode_static SUNDIALS::nvecserial_static
+  SUNDIALS::sunlinsoldense_static SUNDIALS::sunmatrixdense_static)
+target_link_options(handsim_cvode PRIVATE -Wl,--exclude-libs,ALL)
+handsim_warnings(handsim_cvode)
+
 add_library(handsim STATIC
   ${HANDSIM_MODEL_SOURCES} ${HANDSIM_CONTROL_SOURCES}
   ${HANDSIM_CONTACT_SOURCES} ${HANDSIM_EXPERIMENTS_SOURCES})
@@ -49,8 +62,7 @@ target_compile_definitions(handsim PUBLIC
 target_link_libraries(handsim PUBLIC
   SimTKsimbody SimTKmath SimTKcommon
   Eigen3::Eigen
-  SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-  SUNDIALS::sunlinsoldense_shared SUNDIALS::sunmatrixdense_shared
+  handsim_cvode
   ${urdfdom_LIBRARIES} yaml-cpp CLI11::CLI11)
 target_include_directories(handsim PUBLIC ${urdfdom_INCLUDE_DIRS})
 if(Qhull_FOUND)

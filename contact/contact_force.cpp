@@ -1,0 +1,258 @@
+#include "contact/contact_force.h"
+
+#include <set>
+#include <stdexcept>
+
+namespace handsim {
+
+struct ResolvedPoint {
+  ContactPointSpec spec;
+  SimTK::MobilizedBodyIndex mobod;
+  SimTK::Vec3 p_BC;  ///< sphere centre (station) in the body frame
+};
+
+struct ContactModel::Data {
+  const HandModel* model = nullptr;
+  std::vector<PlacedObject> objects;
+  std::vector<ContactPointSpec> point_specs;
+  std::vector<ResolvedPoint> points;
+  ContactOptions options;
+  mutable SimTK::ZIndex z_dissipated;  ///< set in realizeTopology when tracked
+};
+
+namespace {
+
+// Geometry of one pair at Position stage.
+struct PairGeometry {
+  double signed_distance_m = 0;
+  SimTK::UnitVec3 n_W;
+  SimTK::Vec3 p_WContact{0};
+};
+
+PairGeometry pairGeometry(const ContactModel::Data& d, const SimTK::State& state, const ResolvedPoint& pt,
+                          const PlacedObject& obj) {
+  const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
+  const SimTK::Vec3 p_WC = matter.getMobilizedBody(pt.mobod).findStationLocationInGround(state, pt.p_BC);
+  const SimTK::Transform X_WO = matter.getMobilizedBody(obj.mobod).getBodyTransform(state) * obj.X_BO;
+  const SurfaceQuery q = surfaceQuery(obj.spec, ~X_WO * p_WC);
+  PairGeometry g;
+  // d = sd(centre) - r
+  g.signed_distance_m = q.signed_distance_m - pt.spec.radius_m;
+  g.n_W = X_WO.R() * q.n_O;
+  // deepest point of the hand sphere: C - r n
+  g.p_WContact = p_WC - pt.spec.radius_m * SimTK::Vec3(g.n_W);
+  return g;
+}
+
+struct PairForce {
+  PairGeometry geom;
+  double delta_dot = 0;
+  double Fn = 0;
+  SimTK::Vec3 F_t_W{0};
+  SimTK::Vec3 v_t_W{0};
+  double dissipated_power_W = 0;
+};
+
+PairForce pairForce(const ContactModel::Data& d, const SimTK::State& state, const ResolvedPoint& pt,
+                    const PlacedObject& obj) {
+  PairForce f;
+  f.geom = pairGeometry(d, state, pt, obj);
+  const double delta = -f.geom.signed_distance_m;
+  const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
+  const SimTK::MobilizedBody& hand = matter.getMobilizedBody(pt.mobod);
+  const SimTK::MobilizedBody& body = matter.getMobilizedBody(obj.mobod);
+  // v_rel = v_hand(P) - v_obj(P) at the contact point P
+  const SimTK::Vec3 v_rel = hand.findStationVelocityInGround(state, hand.findStationAtGroundPoint(state, f.geom.p_WContact)) -
+                            body.findStationVelocityInGround(state, body.findStationAtGroundPoint(state, f.geom.p_WContact));
+  const SimTK::Vec3 n = f.geom.n_W;
+  // δ̇ = -n · v_rel
+  f.delta_dot = -SimTK::dot(n, v_rel);
+  if (delta <= 0) return f;
+  const ContactMaterial& m = obj.spec.material;
+  f.Fn = normalForce(d.options.law, m.stiffness_N_per_m, m.damping_N_s_per_m, delta, f.delta_dot);
+  // v_t = v_rel - (n · v_rel) n
+  f.v_t_W = v_rel - SimTK::dot(n, v_rel) * n;
+  if (d.options.friction)
+    f.F_t_W = regularizedCoulombFriction(m.mu_static, m.mu_dynamic, f.Fn, f.v_t_W,
+                                         d.options.friction_transition_velocity_m_per_s);
+  // P_diss = (Fn - F_el) δ̇ - F_t · v_t
+  f.dissipated_power_W = (f.Fn - elasticNormalForce(d.options.law, m.stiffness_N_per_m, delta)) * f.delta_dot -
+                         SimTK::dot(f.F_t_W, f.v_t_W);
+  return f;
+}
+
+class ContactForceImpl : public SimTK::Force::Custom::Implementation {
+ public:
+  ContactForceImpl(std::shared_ptr<const ContactModel::Data> data, const SimTK::GeneralForceSubsystem& forces)
+      : data_(std::move(data)), forces_(forces) {}
+
+  void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                 SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector&) const override {
+    const ContactModel::Data& d = *data_;
+    const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
+    double power = 0;
+    for (const ResolvedPoint& pt : d.points) {
+      for (const PlacedObject& obj : d.objects) {
+        const PairForce f = pairForce(d, state, pt, obj);
+        power += f.dissipated_power_W;
+        if (f.Fn == 0 && f.F_t_W == SimTK::Vec3(0)) continue;
+        // F_hand = Fn n + F_t at P; the object gets -F_hand at P
+        const SimTK::Vec3 F_W = f.Fn * SimTK::Vec3(f.geom.n_W) + f.F_t_W;
+        const SimTK::MobilizedBody& hand = matter.getMobilizedBody(pt.mobod);
+        hand.applyForceToBodyPoint(state, hand.findStationAtGroundPoint(state, f.geom.p_WContact), F_W, bodyForces);
+        if (obj.mobod != SimTK::GroundIndex) {
+          const SimTK::MobilizedBody& body = matter.getMobilizedBody(obj.mobod);
+          body.applyForceToBodyPoint(state, body.findStationAtGroundPoint(state, f.geom.p_WContact), -F_W, bodyForces);
+        }
+      }
+    }
+    // ż = P_diss
+    if (d.z_dissipated.isValid()) forces_.updZDot(state)[d.z_dissipated] = power;
+  }
+
+  SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override {
+    const ContactModel::Data& d = *data_;
+    double energy = 0;
+    for (const ResolvedPoint& pt : d.points)
+      for (const PlacedObject& obj : d.objects)
+        energy += elasticEnergy(d.options.law, obj.spec.material.stiffness_N_per_m,
+                                -pairGeometry(d, state, pt, obj).signed_distance_m);
+    return energy;
+  }
+
+  void realizeTopology(SimTK::State& state) const override {
+    if (data_->options.track_dissipated_energy)
+      data_->z_dissipated = forces_.allocateZ(state, SimTK::Vector(1, 0.0));
+  }
+
+ private:
+  std::shared_ptr<const ContactModel::Data> data_;
+  const SimTK::GeneralForceSubsystem& forces_;
+};
+
+}  // namespace
+
+ContactModel::ContactModel(HandModel& model, const std::vector<ContactObjectSpec>& objects,
+                           const std::vector<ContactPointSpec>& points, const ContactOptions& options)
+    : data_(std::make_shared<Data>()) {
+  if (model.finalized()) throw std::invalid_argument("ContactModel: HandModel already finalized");
+  validateLaw(options.law);
+  if (!(options.friction_transition_velocity_m_per_s > 0))
+    throw std::invalid_argument("contact options: friction_transition_velocity_m_per_s must be > 0");
+  if (!(options.initial_penetration_tolerance_m >= 0))
+    throw std::invalid_argument("contact options: initial_penetration_tolerance_m must be >= 0");
+  data_->model = &model;
+  data_->options = options;
+  std::set<std::string> names;
+  for (const ContactObjectSpec& o : objects) {
+    validateObject(o);
+    if (!names.insert(o.name).second)
+      throw std::invalid_argument("contact object '" + o.name + "': duplicate name");
+  }
+  names.clear();
+  for (const ContactPointSpec& p : points) {
+    if (p.name.empty()) throw std::invalid_argument("contact point on link '" + p.link + "': name must not be empty");
+    if (!names.insert(p.name).second)
+      throw std::invalid_argument("contact point '" + p.name + "': duplicate name");
+    if (!(p.radius_m >= 0))
+      throw std::invalid_argument("contact point '" + p.name + "': radius_m must be >= 0, got " +
+                                  std::to_string(p.radius_m));
+    const LinkInfo& link = model.link(p.link);
+    ResolvedPoint rp;
+    rp.spec = p;
+    rp.mobod = link.mobod;
+    // p_BC = X_BL p_L
+    rp.p_BC = link.X_BL * p.p_L;
+    data_->points.push_back(rp);
+    data_->point_specs.push_back(p);
+  }
+  for (const ContactObjectSpec& o : objects) data_->objects.push_back(placeObject(model, o));
+  SimTK::Force::Custom(model.forces(), new ContactForceImpl(data_, model.forces()));
+}
+
+int ContactModel::numPairs() const { return numPoints() * numObjects(); }
+int ContactModel::numObjects() const { return static_cast<int>(data_->objects.size()); }
+int ContactModel::numPoints() const { return static_cast<int>(data_->points.size()); }
+const std::vector<PlacedObject>& ContactModel::objects() const { return data_->objects; }
+const std::vector<ContactPointSpec>& ContactModel::points() const { return data_->point_specs; }
+
+std::vector<double> ContactModel::signedDistances(const SimTK::State& state) const {
+  std::vector<double> out;
+  out.reserve(numPairs());
+  for (const ResolvedPoint& pt : data_->points)
+    for (const PlacedObject& obj : data_->objects) out.push_back(pairGeometry(*data_, state, pt, obj).signed_distance_m);
+  return out;
+}
+
+std::vector<ContactReport> ContactModel::report(const SimTK::State& state) const {
+  std::vector<ContactReport> out;
+  out.reserve(numPairs());
+  for (const ResolvedPoint& pt : data_->points) {
+    for (const PlacedObject& obj : data_->objects) {
+      const PairForce f = pairForce(*data_, state, pt, obj);
+      ContactReport r;
+      r.point = pt.spec.name;
+      r.object = obj.spec.name;
+      r.penetration_m = -f.geom.signed_distance_m;
+      r.active = r.penetration_m > 0;
+      r.penetration_rate_m_per_s = f.delta_dot;
+      r.normal_force_N = f.Fn;
+      r.tangential_force_W = f.F_t_W;
+      r.F_Hand_W = f.Fn * SimTK::Vec3(f.geom.n_W) + f.F_t_W;
+      r.p_WContact = f.geom.p_WContact;
+      r.n_W = SimTK::Vec3(f.geom.n_W);
+      out.push_back(r);
+    }
+  }
+  return out;
+}
+
+void ContactModel::checkInitialState(const SimTK::State& state) const {
+  const std::vector<double> d = signedDistances(state);
+  for (int i = 0; i < numPairs(); ++i) {
+    if (-d[i] > data_->options.initial_penetration_tolerance_m) {
+      const ResolvedPoint& pt = data_->points[i / numObjects()];
+      const PlacedObject& obj = data_->objects[i % numObjects()];
+      throw std::invalid_argument("contact object '" + obj.spec.name + "' starts inside the hand: contact point '" +
+                                  pt.spec.name + "' (link '" + pt.spec.link + "') penetrates " +
+                                  std::to_string(-d[i]) + " m at t0 (tolerance " +
+                                  std::to_string(data_->options.initial_penetration_tolerance_m) + " m)");
+    }
+  }
+}
+
+double ContactModel::dissipatedEnergy(const SimTK::State& state) const {
+  if (!data_->z_dissipated.isValid()) return 0;
+  return data_->model->forces().getZ(state)[data_->z_dissipated];
+}
+
+double ContactModel::elasticEnergy(const SimTK::State& state) const {
+  double energy = 0;
+  const std::vector<double> d = signedDistances(state);
+  for (int i = 0; i < numPairs(); ++i)
+    energy += handsim::elasticEnergy(data_->options.law,
+                                     data_->objects[i % numObjects()].spec.material.stiffness_N_per_m, -d[i]);
+  return energy;
+}
+
+EventFunctions ContactModel::eventFunctions() const {
+  EventFunctions ev;
+  ev.count = numPairs();
+  std::shared_ptr<const Data> data = data_;
+  ev.eval = [data](const SimTK::State& state, double* g) {
+    int i = 0;
+    for (const ResolvedPoint& pt : data->points)
+      for (const PlacedObject& obj : data->objects) g[i++] = pairGeometry(*data, state, pt, obj).signed_distance_m;
+  };
+  return ev;
+}
+
+ContactPointSpec fingertipPoint(const std::string& link, double radius_m) {
+  ContactPointSpec p;
+  p.name = link;
+  p.link = link;
+  p.radius_m = radius_m;
+  return p;
+}
+
+}  // namespace handsim

@@ -1,0 +1,103 @@
+// Contact forces between points/spheres on the hand and rigid objects, as a
+// Simbody Force::Custom (issue 4). Each configured contact point (a station
+// p_L on a link, optionally a sphere of radius r around it) is tested against
+// each object; in contact the normal law (contact/spring_damper.h) and
+// regularised friction give F on the hand at the contact point, entering the
+// dynamics as a body force, i.e. τ = -Jᵀ Fe (seed 002 eq. 13, Fe = force on
+// the object). A free object receives -F at the same World point (third law).
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/contact_object.h"
+#include "contact/spring_damper.h"
+#include "model/hand_model.h"
+#include "model/simbody.h"
+
+namespace handsim {
+
+/// A contact point on the hand: station p_L in link frame L, sphere radius r (0 = point).
+struct ContactPointSpec {
+  std::string name;
+  std::string link;
+  SimTK::Vec3 p_L{0};
+  double radius_m = 0;
+};
+
+struct ContactOptions {
+  NormalForceLaw law;
+  bool friction = true;
+  double friction_transition_velocity_m_per_s = 1e-3;  ///< v_tr of regularizedCoulombFriction
+  /// checkInitialState(): a point penetrating deeper than this at t0 is an error (m).
+  double initial_penetration_tolerance_m = 0;
+  /// Integrate the dissipated contact energy as a Simbody z variable (J).
+  bool track_dissipated_energy = true;
+};
+
+/// One point-object pair at one instant.
+struct ContactReport {
+  std::string point, object;
+  bool active = false;                  ///< penetration > 0
+  double penetration_m = 0;             ///< δ = -(signed distance); < 0 when apart
+  double penetration_rate_m_per_s = 0;  ///< δ̇ = -n_W · v_rel (v of hand point relative to object)
+  double normal_force_N = 0;            ///< Fe >= 0 pushes the hand out (eq. 11)
+  SimTK::Vec3 tangential_force_W{0};    ///< friction on the hand, World (N)
+  SimTK::Vec3 F_Hand_W{0};              ///< total contact force on the hand, World (N)
+  SimTK::Vec3 p_WContact{0};            ///< deepest point of the hand sphere (station if r = 0), World (m)
+  SimTK::Vec3 n_W{0};                   ///< outward object normal, World
+};
+
+/// Event (switching) functions for simulate(): g_i(state), realized to Position.
+struct EventFunctions {
+  int count = 0;
+  std::function<void(const SimTK::State&, double* g)> eval;
+};
+
+class ContactModel {
+ public:
+  /// Places the objects (free ones become MobilizedBody::Free), resolves the
+  /// points and adds the contact Force::Custom to model. Call before
+  /// model.finalize(). Throws std::invalid_argument (bad object, law, point
+  /// radius, duplicate names, finalized model) or ModelError (unknown link).
+  ContactModel(HandModel& model, const std::vector<ContactObjectSpec>& objects,
+               const std::vector<ContactPointSpec>& points, const ContactOptions& options = {});
+
+  /// Pairs are indexed p * numObjects() + o.
+  int numPairs() const;
+  int numObjects() const;
+  int numPoints() const;
+  const std::vector<PlacedObject>& objects() const;
+  const std::vector<ContactPointSpec>& points() const;
+
+  /// Signed distance (m, > 0 apart) of every pair; state realized to Position.
+  std::vector<double> signedDistances(const SimTK::State& state) const;
+
+  /// Per-pair report; state realized to Velocity.
+  std::vector<ContactReport> report(const SimTK::State& state) const;
+
+  /// Before a run: throws std::invalid_argument naming the point and the
+  /// object if any point penetrates deeper than initial_penetration_tolerance_m.
+  void checkInitialState(const SimTK::State& state) const;
+
+  /// ∫ Σ [(Fn - F_el) δ̇ - F_t · v_t] dt (J): energy removed by contact damping,
+  /// clamping and friction since t0 (the z variable). 0 if not tracked.
+  double dissipatedEnergy(const SimTK::State& state) const;
+
+  /// Σ elastic contact energy (J), also reported as potential energy to Simbody.
+  double elasticEnergy(const SimTK::State& state) const;
+
+  /// The pairs' signed distances as switching functions (CVODE root finding).
+  EventFunctions eventFunctions() const;
+
+  struct Data;
+
+ private:
+  std::shared_ptr<Data> data_;
+};
+
+/// Sphere-tipped station helper for the fingertip link ("tip", "f1_tip", ...).
+ContactPointSpec fingertipPoint(const std::string& link, double radius_m = 0);
+
+}  // namespace handsim

@@ -1,0 +1,85 @@
+// Rigid objects of simple shape that the hand can touch (issue 4), and their
+// signed distance / contact normal. Generalises the Barrett paper's fixed
+// rectangular object at x = xe (seed 002 eqs. 11-12; reference README §1).
+//
+// Object frame O: half-space: surface z_O = 0, material at z_O < 0, outward
+// normal +z_O. Box: centred at O, axes along O. Sphere: centre O. Cylinder:
+// axis z_O, centred at O. A fixed object sits at X_WO; a free one is a
+// MobilizedBody::Free (body frame = O, centre of mass at O) starting at X_WO.
+#pragma once
+#include <string>
+
+#include "model/hand_model.h"
+#include "model/simbody.h"
+
+namespace handsim {
+
+enum class ObjectShape { HalfSpace, Box, Sphere, Cylinder };
+
+/// "halfspace" (alias "wall", "plane"), "box", "sphere", "cylinder" -> shape.
+/// Throws std::invalid_argument naming the unknown shape and the accepted names.
+ObjectShape objectShapeFromName(const std::string& name);
+const char* objectShapeName(ObjectShape shape);
+
+/// Contact material of an object (the hand side is rigid, as in the paper).
+struct ContactMaterial {
+  std::string name = "metal";
+  double stiffness_N_per_m = 1e5;    ///< Ke (eq. 11)
+  double damping_N_s_per_m = 0;      ///< Be (eq. 11)
+  double mu_static = 0.2;            ///< Coulomb, static (reference §3: metal-metal 0.2)
+  double mu_dynamic = 0.2;           ///< Coulomb, sliding
+};
+
+struct ContactObjectSpec {
+  std::string name;
+  ObjectShape shape = ObjectShape::HalfSpace;
+  SimTK::Transform X_WO;                 ///< pose in World (initial pose if free)
+  SimTK::Vec3 box_half_extents_m{0.01};  ///< box: half edge lengths along x_O, y_O, z_O
+  double radius_m = 0.01;                ///< sphere, cylinder
+  double cylinder_half_length_m = 0.01;  ///< cylinder: half length along z_O
+  ContactMaterial material;
+  bool free = false;                     ///< false: welded to Ground; true: MobilizedBody::Free
+  double mass_kg = 0.1;                  ///< free objects: mass (uniform solid of the shape)
+};
+
+/// Throws std::invalid_argument naming the object and the key on: empty name,
+/// negative stiffness or damping, negative friction or mu_static < mu_dynamic,
+/// non-positive sizes, a free half-space, non-positive mass of a free object.
+void validateObject(const ContactObjectSpec& spec);
+
+/// Wall helper: a fixed half-space through point p_W with outward normal n_W
+/// (the paper's wall at x = xe facing the finger: p_W = (xe,0,0), n_W = -x).
+ContactObjectSpec makeWall(const std::string& name, const SimTK::Vec3& p_W,
+                           const SimTK::UnitVec3& n_W, const ContactMaterial& material);
+
+/// Signed distance of a point from the surface, and the outward normal, in O.
+struct SurfaceQuery {
+  double signed_distance_m = 0;  ///< > 0 outside, < 0 inside (penetration = -signed distance)
+  SimTK::UnitVec3 n_O;           ///< outward surface normal at the nearest surface point, in O
+};
+
+/// Exact signed distance and outward normal for a point p_O (in O, m).
+/// Inside a box the nearest face decides; on an axis/centre the normal
+/// falls back to +z_O (sphere) or +x_O (cylinder side). Requires a valid spec.
+SurfaceQuery surfaceQuery(const ContactObjectSpec& spec, const SimTK::Vec3& p_O);
+
+/// Uniform-solid mass properties of a (free) object about its origin O (kg, kg m²).
+SimTK::MassProperties objectMassProperties(const ContactObjectSpec& spec);
+
+/// Where an object lives once added to a model.
+struct PlacedObject {
+  ContactObjectSpec spec;
+  SimTK::MobilizedBodyIndex mobod;  ///< Ground for fixed objects
+  SimTK::Transform X_BO;            ///< object frame in that body (X_WO if fixed, identity if free)
+};
+
+/// Validates spec and, for a free object, adds a MobilizedBody::Free with the
+/// shape's mass properties to model.matter() (default pose X_WO). Call before
+/// model.finalize(); throws std::invalid_argument if the model is finalized.
+PlacedObject placeObject(HandModel& model, const ContactObjectSpec& spec);
+
+/// Pose of the object frame in World; state realized to Position.
+SimTK::Transform objectPoseInWorld(const HandModel& model, const SimTK::State& state,
+                                   const PlacedObject& object);
+
+}  // namespace handsim

@@ -1,0 +1,94 @@
+// Shared setup for the contact tests: the planar finger of seed 002 with
+// its closed-form twin (model/planar_*.h), walls, and constant joint torques.
+#pragma once
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "contact/contact_force.h"
+#include "model/hand_model.h"
+#include "model/planar_dynamics.h"
+#include "model/planar_kinematics.h"
+#include "model/urdf_loader.h"
+
+namespace handsim::testing {
+
+inline const HandDescription& planarFinger() {
+  static const HandDescription desc = loadUrdfFile(std::string(HANDSIM_SOURCE_DIR) + "/model/hands/planar_finger.urdf");
+  return desc;
+}
+
+inline const HandDescription& barrettHand() {
+  static const HandDescription desc = loadUrdfFile(std::string(HANDSIM_SOURCE_DIR) + "/model/hands/barrett_bh8.urdf");
+  return desc;
+}
+
+/// The URDF's inertial values (model/hands/planar_finger.urdf comment).
+inline PlanarFingerInertia planarFingerInertia(double g) {
+  PlanarFingerInertia p;
+  p.m1_kg = 0.062139;
+  p.m2_kg = 0.041377;
+  p.lc1_m = 0.025;
+  p.lc2_m = 0.025;
+  p.I1_kgm2 = 1.2945625e-05;
+  p.I2_kgm2 = 8.6202083e-06;
+  p.g_m_per_s2 = g;
+  return p;
+}
+
+inline ModelOptions planarOptions(bool gravity) {
+  ModelOptions o;
+  if (!gravity) o.gravity_W = SimTK::Vec3(0);
+  return o;
+}
+
+/// Plane coordinates (x, y) of the planar model are World (x, z).
+inline SimTK::Vec3 planeToWorld(const Eigen::Vector2d& p) { return SimTK::Vec3(p[0], 0, p[1]); }
+
+inline ContactMaterial material(double Ke, double Be, double mu = 0) {
+  ContactMaterial m;
+  m.name = "test";
+  m.stiffness_N_per_m = Ke;
+  m.damping_N_s_per_m = Be;
+  m.mu_static = mu;
+  m.mu_dynamic = mu;
+  return m;
+}
+
+/// Constant mobility force on joint `name` (N m).
+inline void addJointTorque(HandModel& model, const std::string& name, double tau_Nm) {
+  const JointInfo& ji = model.joints()[model.jointIndex(name)];
+  SimTK::Force::MobilityConstantForce(model.forces(), model.matter().getMobilizedBody(ji.mobod),
+                                      SimTK::MobilizerUIndex(0), tau_Nm);
+}
+
+inline void addJointDamper(HandModel& model, const std::string& name, double c_Nms_per_rad) {
+  const JointInfo& ji = model.joints()[model.jointIndex(name)];
+  SimTK::Force::MobilityLinearDamper(model.forces(), model.matter().getMobilizedBody(ji.mobod),
+                                     SimTK::MobilizerUIndex(0), c_Nms_per_rad);
+}
+
+inline void setPlanarState(const HandModel& model, SimTK::State& s, const Eigen::Vector2d& q,
+                           const Eigen::Vector2d& u) {
+  SimTK::Vector qa(2), ua(2);
+  qa[0] = q[0];
+  qa[1] = q[1];
+  ua[0] = u[0];
+  ua[1] = u[1];
+  setActuatedQ(model, s, qa);
+  setActuatedU(model, s, ua);
+  model.system().realize(s, SimTK::Stage::Acceleration);
+}
+
+inline Eigen::Vector2d planarQ(const HandModel& model, const SimTK::State& s) {
+  const SimTK::Vector q = getActuatedQ(model, s);
+  return Eigen::Vector2d(q[0], q[1]);
+}
+
+inline Eigen::Vector2d planarU(const HandModel& model, const SimTK::State& s) {
+  const SimTK::Vector u = getActuatedU(model, s);
+  return Eigen::Vector2d(u[0], u[1]);
+}
+
+}  // namespace handsim::testing
