@@ -1,5 +1,6 @@
 #include "contact/contact_force.h"
 
+#include <algorithm>
 #include <set>
 #include <stdexcept>
 
@@ -17,8 +18,12 @@ struct ContactModel::Data {
   std::vector<ContactPointSpec> point_specs;
   std::vector<ResolvedPoint> points;
   ContactOptions options;
-  mutable SimTK::ZIndex z_dissipated;  ///< set in realizeTopology when tracked
+  const SimTK::GeneralForceSubsystem* forces = nullptr;
+  mutable SimTK::ZIndex z_dissipated;         ///< set in realizeTopology when tracked
+  mutable SimTK::DiscreteVariableIndex modes; ///< per-pair ContactMode, set in realizeTopology
 };
+
+enum ContactMode : int { kAuto = 0, kOn = 1, kOff = 2 };
 
 namespace {
 
@@ -53,8 +58,21 @@ struct PairForce {
   double dissipated_power_W = 0;
 };
 
+using ModeVector = std::vector<int>;
+
+const ModeVector& modes(const ContactModel::Data& d, const SimTK::State& state) {
+  return SimTK::Value<ModeVector>::downcast(d.forces->getDiscreteVariable(state, d.modes)).get();
+}
+
+ModeVector& updModes(const ContactModel::Data& d, SimTK::State& state) {
+  return SimTK::Value<ModeVector>::updDowncast(d.forces->updDiscreteVariable(state, d.modes)).upd();
+}
+
+// λ of eq. 12: from the sign of δ (Auto) or latched by the event hooks.
+bool inContact(int mode, double delta) { return mode == kAuto ? delta > 0 : mode == kOn; }
+
 PairForce pairForce(const ContactModel::Data& d, const SimTK::State& state, const ResolvedPoint& pt,
-                    const PlacedObject& obj) {
+                    const PlacedObject& obj, int mode) {
   PairForce f;
   f.geom = pairGeometry(d, state, pt, obj);
   const double delta = -f.geom.signed_distance_m;
@@ -67,17 +85,19 @@ PairForce pairForce(const ContactModel::Data& d, const SimTK::State& state, cons
   const SimTK::Vec3 n = f.geom.n_W;
   // δ̇ = -n · v_rel
   f.delta_dot = -SimTK::dot(n, v_rel);
-  if (delta <= 0) return f;
+  if (!inContact(mode, delta)) return f;
   const ContactMaterial& m = obj.spec.material;
-  f.Fn = normalForce(d.options.law, m.stiffness_N_per_m, m.damping_N_s_per_m, delta, f.delta_dot);
+  f.Fn = normalForceInContact(d.options.law, m.stiffness_N_per_m, m.damping_N_s_per_m, delta, f.delta_dot);
   // v_t = v_rel - (n · v_rel) n
   f.v_t_W = v_rel - SimTK::dot(n, v_rel) * n;
   if (d.options.friction)
     f.F_t_W = regularizedCoulombFriction(m.mu_static, m.mu_dynamic, f.Fn, f.v_t_W,
                                          d.options.friction_transition_velocity_m_per_s);
   // P_diss = (Fn - F_el) δ̇ - F_t · v_t
-  f.dissipated_power_W = (f.Fn - elasticNormalForce(d.options.law, m.stiffness_N_per_m, delta)) * f.delta_dot -
-                         SimTK::dot(f.F_t_W, f.v_t_W);
+  const double F_el = d.options.law.kind == NormalForceLawKind::LinearSpringDamper
+                         ? m.stiffness_N_per_m * delta
+                         : elasticNormalForce(d.options.law, m.stiffness_N_per_m, delta);
+  f.dissipated_power_W = (f.Fn - F_el) * f.delta_dot - SimTK::dot(f.F_t_W, f.v_t_W);
   return f;
 }
 
@@ -91,9 +111,11 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
     const ContactModel::Data& d = *data_;
     const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
     double power = 0;
+    const ModeVector& mode = modes(d, state);
+    int pair = 0;
     for (const ResolvedPoint& pt : d.points) {
       for (const PlacedObject& obj : d.objects) {
-        const PairForce f = pairForce(d, state, pt, obj);
+        const PairForce f = pairForce(d, state, pt, obj, mode[pair++]);
         power += f.dissipated_power_W;
         if (f.Fn == 0 && f.F_t_W == SimTK::Vec3(0)) continue;
         // F_hand = Fn n + F_t at P; the object gets -F_hand at P
@@ -121,6 +143,9 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   }
 
   void realizeTopology(SimTK::State& state) const override {
+    const int npairs = static_cast<int>(data_->points.size() * data_->objects.size());
+    data_->modes = forces_.allocateDiscreteVariable(state, SimTK::Stage::Dynamics,
+                                                    new SimTK::Value<ModeVector>(ModeVector(npairs, kAuto)));
     if (data_->options.track_dissipated_energy)
       data_->z_dissipated = forces_.allocateZ(state, SimTK::Vector(1, 0.0));
   }
@@ -142,6 +167,7 @@ ContactModel::ContactModel(HandModel& model, const std::vector<ContactObjectSpec
   if (!(options.initial_penetration_tolerance_m >= 0))
     throw std::invalid_argument("contact options: initial_penetration_tolerance_m must be >= 0");
   data_->model = &model;
+  data_->forces = &model.forces();
   data_->options = options;
   std::set<std::string> names;
   for (const ContactObjectSpec& o : objects) {
@@ -187,14 +213,17 @@ std::vector<double> ContactModel::signedDistances(const SimTK::State& state) con
 std::vector<ContactReport> ContactModel::report(const SimTK::State& state) const {
   std::vector<ContactReport> out;
   out.reserve(numPairs());
+  const ModeVector& mode = modes(*data_, state);
+  int pair = 0;
   for (const ResolvedPoint& pt : data_->points) {
     for (const PlacedObject& obj : data_->objects) {
-      const PairForce f = pairForce(*data_, state, pt, obj);
+      const int m = mode[pair++];
+      const PairForce f = pairForce(*data_, state, pt, obj, m);
       ContactReport r;
       r.point = pt.spec.name;
       r.object = obj.spec.name;
       r.penetration_m = -f.geom.signed_distance_m;
-      r.active = r.penetration_m > 0;
+      r.active = inContact(m, r.penetration_m);
       r.penetration_rate_m_per_s = f.delta_dot;
       r.normal_force_N = f.Fn;
       r.tangential_force_W = f.F_t_W;
@@ -243,6 +272,25 @@ EventFunctions ContactModel::eventFunctions() const {
     int i = 0;
     for (const ResolvedPoint& pt : data->points)
       for (const PlacedObject& obj : data->objects) g[i++] = pairGeometry(*data, state, pt, obj).signed_distance_m;
+  };
+  // latch λ from the sign of δ
+  ev.on_start = [data](SimTK::State& state) {
+    std::vector<double> g(data->points.size() * data->objects.size());
+    int i = 0;
+    for (const ResolvedPoint& pt : data->points)
+      for (const PlacedObject& obj : data->objects) g[i++] = pairGeometry(*data, state, pt, obj).signed_distance_m;
+    ModeVector& mode = updModes(*data, state);
+    for (size_t k = 0; k < g.size(); ++k) mode[k] = g[k] < 0 ? kOn : kOff;
+  };
+  // onset when the signed distance falls through 0, release when it rises
+  ev.on_root = [data](SimTK::State& state, const int* dirs) {
+    ModeVector& mode = updModes(*data, state);
+    for (size_t k = 0; k < mode.size(); ++k)
+      if (dirs[k] != 0) mode[k] = dirs[k] < 0 ? kOn : kOff;
+  };
+  ev.on_end = [data](SimTK::State& state) {
+    ModeVector& mode = updModes(*data, state);
+    std::fill(mode.begin(), mode.end(), static_cast<int>(kAuto));
   };
   return ev;
 }

@@ -49,10 +49,18 @@ struct ContactReport {
   SimTK::Vec3 n_W{0};                   ///< outward object normal, World
 };
 
-/// Event (switching) functions for simulate(): g_i(state), realized to Position.
+/// Event (switching) functions for simulate(): g_i(state), realized to Position,
+/// with hooks for a hybrid integrator that latches discrete modes between
+/// events (so the force law is smooth inside each integration segment).
 struct EventFunctions {
   int count = 0;
   std::function<void(const SimTK::State&, double* g)> eval;
+  /// Start of a run: latch modes from the state.
+  std::function<void(SimTK::State&)> on_start;
+  /// After a root: dirs[i] = -1 (g_i fell through 0), +1 (rose), 0 (did not fire).
+  std::function<void(SimTK::State&, const int* dirs)> on_root;
+  /// End of a run: back to the automatic (unlatched) behaviour.
+  std::function<void(SimTK::State&)> on_end;
 };
 
 class ContactModel {
@@ -89,6 +97,12 @@ class ContactModel {
   double elasticEnergy(const SimTK::State& state) const;
 
   /// The pairs' signed distances as switching functions (CVODE root finding).
+  /// Each pair has a contact mode in the State (a discrete variable): Auto
+  /// (λ = 1 iff δ > 0, eq. 12; the default, used by the Simbody integrators)
+  /// or latched On/Off. The hooks latch On at onset (g falls through 0) and
+  /// Off at release; a latched-On pair keeps the law's extension Ke δ + Be δ̇
+  /// beyond δ = 0 until CVODE locates the crossing, so no step straddles the
+  /// jump of the paper's law (Be δ̇ at δ = 0).
   EventFunctions eventFunctions() const;
 
   struct Data;

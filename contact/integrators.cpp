@@ -1,6 +1,7 @@
 #include "contact/integrators.h"
 
 #include <chrono>
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
@@ -199,7 +200,6 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
   ode.system = &system;
   ode.events = &o.events;
   ode.constraint_tolerance = o.constraint_tolerance;
-  ode.state = state;
   cvode::Problem problem;
   problem.n = n;
   problem.rhs = [&ode](double t, const double* y, double* yd) { return ode.rhs(t, y, yd); };
@@ -214,8 +214,11 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
   settings.min_step = o.min_step_s;
   settings.max_step = o.max_step_s;
   settings.stop_time = o.t_final_s;
+  if (o.events.on_start) o.events.on_start(state);
+  ode.state = state;
   std::vector<double> y(n);
   for (int i = 0; i < n; ++i) y[i] = state.getY()[i];
+  std::vector<int> dirs(std::max(o.events.count, 1));
 
   // state <- y(t), projected, realized to Acceleration
   auto storeState = [&](double t) {
@@ -237,6 +240,7 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
       res.stats.convergence_failures = c.conv_fails;
       res.stats.projections = c.projections;
     }
+    if (o.events.on_end) o.events.on_end(state);
     res.status = status;
     res.reason = why;
     res.t_end_s = t;
@@ -257,6 +261,7 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
         if (flag == cvode::Solver::Flag::Failure) {
           std::string why = "cvode failed at t = " + std::to_string(t) + " s: " + solver->lastError();
           if (!ode.error.empty()) why += " [" + ode.error + "]";
+          storeState(t);
           return finish(RunStatus::Failed, why);
         }
         for (int i = 0; i < n; ++i)
@@ -266,6 +271,9 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
           ++res.stats.root_events;
           res.root_times_s.push_back(t);
           storeState(t);
+          solver->rootInfo(dirs.data());
+          if (o.events.on_root) o.events.on_root(state, dirs.data());
+          ode.state = state;  // the scratch state carries the latched modes
           for (int i = 0; i < n; ++i) y[i] = state.getY()[i];
           solver->reinit(t, y.data());
         } else {

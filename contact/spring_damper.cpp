@@ -37,10 +37,17 @@ double huntCrossleyForce(double Ke, double n, double c, double delta, double del
   return std::max(F, 0.0);
 }
 
-double normalForce(const NormalForceLaw& law, double Ke, double Be, double delta, double delta_dot) {
+double normalForceInContact(const NormalForceLaw& law, double Ke, double Be, double delta, double delta_dot) {
   if (law.kind == NormalForceLawKind::HuntCrossley)
     return huntCrossleyForce(Ke, law.hc_exponent, law.hc_dissipation_s_per_m, delta, delta_dot);
-  return linearSpringDamperForce(Ke, Be, delta, delta_dot, law.clamp_nonnegative);
+  // Fe = Ke δ + Be δ̇ (eq. 11 with λ = 1)
+  const double F = Ke * delta + Be * delta_dot;
+  return law.clamp_nonnegative ? std::max(F, 0.0) : F;
+}
+
+double normalForce(const NormalForceLaw& law, double Ke, double Be, double delta, double delta_dot) {
+  // λ = 1 iff δ > 0 (eq. 12)
+  return delta > 0 ? normalForceInContact(law, Ke, Be, delta, delta_dot) : 0;
 }
 
 double elasticNormalForce(const NormalForceLaw& law, double Ke, double delta) {

@@ -35,7 +35,12 @@ double linearSpringDamperForce(double Ke_N_per_m, double Be_N_s_per_m, double de
 double huntCrossleyForce(double Ke, double exponent_n, double c_s_per_m, double delta_m,
                          double delta_dot_m_per_s);
 
-/// The law's normal force (N) for material Ke, Be.
+/// The law with λ = 1 (contact latched on): linear Ke δ + Be δ̇ (clamped if
+/// set) for any sign of δ; Hunt-Crossley as huntCrossleyForce (0 for δ <= 0).
+double normalForceInContact(const NormalForceLaw& law, double Ke, double Be, double delta_m,
+                            double delta_dot_m_per_s);
+
+/// The law's normal force (N) for material Ke, Be: λ from the sign of δ (eq. 12).
 double normalForce(const NormalForceLaw& law, double Ke, double Be, double delta_m,
                    double delta_dot_m_per_s);
 

@@ -90,5 +90,150 @@ TEST(ContactForce, StaticEquilibriumMatchesClosedForm) {
               r.normal_force_N, Fe[0], Fe[1], r.penetration_m);
 }
 
+// No gravity, no control: the finger swings about j1 at 2 rad/s and hits a
+// wall at z = 3 cm (outward normal -z); the tip is the contact point.
+struct SwingRun {
+  double ke0 = 0, ke_end = 0, e_end = 0, dissipated_end = 0;
+  double max_rel_energy_error = 0;  // max |E(t) + W_diss(t) - E0| / E0 over samples
+  double max_penetration_m = 0;
+  bool active_at_end = true;
+  SimulationResult result;
+};
+
+SwingRun runSwing(double Be, bool clamp) {
+  HandModel model(planarFinger(), planarOptions(false));
+  ContactOptions copt;
+  copt.friction = false;
+  copt.law.clamp_nonnegative = clamp;
+  ContactModel contact(model,
+                       {makeWall("wall", SimTK::Vec3(0, 0, 0.03), SimTK::UnitVec3(0, 0, -1), material(1e4, Be))},
+                       {fingertipPoint("tip")}, copt);
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setPlanarState(model, s, Eigen::Vector2d(0, 0), Eigen::Vector2d(2, 0));
+  contact.checkInitialState(s);
+  SwingRun run;
+  run.ke0 = model.system().calcKineticEnergy(s);
+  const double e0 = model.system().calcEnergy(s);
+  SimulationOptions sim;
+  sim.integrator = "cvode";
+  sim.t_final_s = 0.4;
+  sim.sample_dt_s = 1e-3;
+  sim.accuracy = kTightAccuracy;
+  sim.events = contact.eventFunctions();
+  run.result = simulate(model, s, sim, [&](const SimTK::State& st) {
+    // E(t) + W_diss(t) = E0
+    const double err = std::abs(model.system().calcEnergy(st) + contact.dissipatedEnergy(st) - e0) / e0;
+    run.max_rel_energy_error = std::max(run.max_rel_energy_error, err);
+    run.max_penetration_m = std::max(run.max_penetration_m, contact.report(st)[0].penetration_m);
+  });
+  run.ke_end = model.system().calcKineticEnergy(s);
+  run.e_end = model.system().calcEnergy(s);
+  run.dissipated_end = contact.dissipatedEnergy(s);
+  run.active_at_end = contact.report(s)[0].active;
+  return run;
+}
+
+TEST(ContactForce, ElasticReboundConservesKineticEnergy) {
+  const SwingRun run = runSwing(0, true);
+  ASSERT_EQ(run.result.status, RunStatus::Ok) << run.result.reason;
+  ASSERT_GT(run.max_penetration_m, 0) << "the finger never reached the wall";
+  ASSERT_FALSE(run.active_at_end) << "the finger did not rebound";
+  EXPECT_GE(run.result.stats.root_events, 2);  // onset and release
+  EXPECT_NEAR(run.ke_end, run.ke0, kEnergyRelTol * run.ke0);
+  EXPECT_LT(run.max_rel_energy_error, kEnergyRelTol);
+  EXPECT_NEAR(run.dissipated_end, 0, kEnergyRelTol * run.ke0);
+  std::printf("Be = 0: KE0 = %.12e J, KE_end = %.12e J, rel %.2e, max |dE|/E0 = %.2e, max delta = %.3e m\n",
+              run.ke0, run.ke_end, (run.ke_end - run.ke0) / run.ke0, run.max_rel_energy_error, run.max_penetration_m);
+}
+
+TEST(ContactForce, DissipatedEnergyEqualsIntegralOfDampingPower) {
+  // unclamped paper law: P_diss = Be δ̇² exactly
+  const SwingRun run = runSwing(5, false);
+  ASSERT_EQ(run.result.status, RunStatus::Ok) << run.result.reason;
+  ASSERT_FALSE(run.active_at_end);
+  const double lost = run.ke0 - run.ke_end;
+  EXPECT_GT(lost, 0.01 * run.ke0) << "damping should remove a visible part of the energy";
+  EXPECT_NEAR(lost, run.dissipated_end, kEnergyRelTol * lost);
+  EXPECT_LT(run.max_rel_energy_error, kEnergyRelTol);
+  std::printf("Be = 5: KE lost = %.12e J, integral Be ddelta^2 = %.12e J, rel %.2e\n", lost, run.dissipated_end,
+              (lost - run.dissipated_end) / lost);
+}
+
+TEST(ContactForce, ClampedLawEnergyBalanceIncludesClampLoss) {
+  // clamped law: P_diss = (Fn - Ke δ) δ̇, also while the clamp holds Fn at 0
+  const SwingRun run = runSwing(5, true);
+  ASSERT_EQ(run.result.status, RunStatus::Ok) << run.result.reason;
+  ASSERT_FALSE(run.active_at_end);
+  const double lost = run.ke0 - run.ke_end;
+  EXPECT_NEAR(lost, run.dissipated_end, kEnergyRelTol * lost);
+}
+
+TEST(ContactForce, FreeObjectReceivesTheReaction) {
+  HandModel model(planarFinger(), planarOptions(false));
+  ContactObjectSpec ball;
+  ball.name = "ball";
+  ball.shape = ObjectShape::Sphere;
+  ball.radius_m = 0.02;
+  ball.free = true;
+  ball.mass_kg = 0.05;
+  // tip at (0.1, 0, 0) sits 1 mm inside the ball, off its centre line
+  ball.X_WO = SimTK::Transform(SimTK::Vec3(0.1 + 0.019 * std::cos(0.3), 0, 0.019 * std::sin(0.3)));
+  ball.material = material(1e4, 3, 0.5);
+  ContactModel contact(model, {ball}, {fingertipPoint("tip")});
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setPlanarState(model, s, Eigen::Vector2d(0, 0), Eigen::Vector2d(0.5, -0.3));
+  const ContactReport r = contact.report(s).at(0);
+  ASSERT_TRUE(r.active);
+  EXPECT_NEAR(r.penetration_m, 1e-3, 1e-12);
+  EXPECT_GT(r.tangential_force_W.norm(), 0);
+  // the ball's applied force is -F_hand at the contact point (third law)
+  const SimTK::Vector_<SimTK::SpatialVec>& F = model.system().getRigidBodyForces(s, SimTK::Stage::Dynamics);
+  const SimTK::MobilizedBody& ballBody = model.matter().getMobilizedBody(contact.objects()[0].mobod);
+  const SimTK::SpatialVec F_ball = F[ballBody.getMobilizedBodyIndex()];
+  const SimTK::Vec3 p_WBall = ballBody.getBodyOriginLocation(s);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(F_ball[1][i], -r.F_Hand_W[i], kForceBalanceAbsTol);
+    EXPECT_NEAR(F_ball[0][i], SimTK::cross(r.p_WContact - p_WBall, -r.F_Hand_W)[i], kForceBalanceAbsTol);
+  }
+  // the hand body carrying the tip gets +F_hand
+  const SimTK::SpatialVec F_tip = F[model.link("tip").mobod];
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(F_tip[1][i], r.F_Hand_W[i], kForceBalanceAbsTol);
+}
+
+TEST(ContactForce, WallStartingInsideTheHandIsAnError) {
+  HandModel model(planarFinger(), planarOptions(true));
+  ContactModel contact(model, {wallAtX(0.08, material(1e5, 1))}, {fingertipPoint("tip"), {"knuckle", "link2", {0, 0, 0}, 0.006}});
+  model.finalize();
+  SimTK::State s = model.makeState();  // tip at x = 0.1: 2 cm inside
+  try {
+    contact.checkInitialState(s);
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'wall'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("'tip'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ContactForce, BadPointsAreErrors) {
+  auto expectError = [](const std::vector<ContactPointSpec>& points, const std::string& needle) {
+    HandModel model(planarFinger(), planarOptions(true));
+    try {
+      ContactModel contact(model, {wallAtX(0.2, material(1e5, 1))}, points);
+      FAIL() << "expected an error mentioning " << needle;
+    } catch (const std::exception& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+    }
+  };
+  expectError({{"p", "no_such_link", {0, 0, 0}, 0}}, "no_such_link");
+  expectError({{"p", "tip", {0, 0, 0}, -1}}, "radius_m");
+  expectError({{"p", "tip", {0, 0, 0}, 0}, {"p", "link2", {0, 0, 0}, 0}}, "duplicate");
+  // an object error is reported before anything is added
+  HandModel model(planarFinger(), planarOptions(true));
+  ContactObjectSpec bad = wallAtX(0.2, material(-1, 0));
+  EXPECT_THROW(ContactModel(model, {bad}, {fingertipPoint("tip")}), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace handsim

@@ -121,6 +121,8 @@ Solver::Flag Solver::advance(double tout, double& t, double* y) {
   return flag == CV_ROOT_RETURN ? Flag::Root : Flag::Success;
 }
 
+void Solver::rootInfo(int* dirs) const { CVodeGetRootInfo(impl_->mem, dirs); }
+
 void Solver::reinit(double t, const double* y) {
   Impl& m = *impl_;
   const Counters seg = m.segment();

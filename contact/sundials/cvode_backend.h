@@ -49,6 +49,8 @@ class Solver {
   /// Integrates toward tout (CV_NORMAL); on return t and y hold the time and
   /// state reached (tout, a root, or the failure time).
   Flag advance(double tout, double& t, double* y);
+  /// After Flag::Root: dirs[i] = +1 (g_i rising), -1 (falling), 0 (no root); num_roots entries.
+  void rootInfo(int* dirs) const;
   /// Restarts at (t, y) after a root (order 1, new step size), keeping settings and roots.
   void reinit(double t, const double* y);
   /// Totals over all segments since construction.
