@@ -68,6 +68,7 @@ SimulationResult runSimbody(const HandModel& model, SimTK::State& state, const S
   if (o.max_step_s > 0) integ->setMaximumStepSize(o.max_step_s);
   integ->setMinimumStepSize(o.min_step_s);
   integ->setFinalTime(o.t_final_s);
+  integ->setInternalStepLimit(100000);  // returns ReachedStepLimit; we keep looping up to max_steps
 
   SimulationResult res;
   const double t0 = state.getTime();

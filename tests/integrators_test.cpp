@@ -1,0 +1,219 @@
+// Integrators on contact runs: exact sample times, event location against a
+// closed-form crossing time, agreement of CVODE / CPodes / RK-Merson,
+// stiffness sweep Ke = 1e3..1e8, Barrett mimic couplings under CVODE,
+// failure reporting and bad options.
+#include "contact/integrators.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "contact_test_util.h"
+
+namespace handsim {
+namespace {
+
+using testing::addJointTorque;
+using testing::material;
+using testing::planarFinger;
+using testing::planarOptions;
+using testing::planarQ;
+using testing::planarU;
+using testing::setPlanarState;
+
+constexpr double kEventTimeTol_s = 1e-9;        // issue 4
+constexpr double kCouplingTol_rad = 1e-8;       // issue 4 / brief
+constexpr double kAgreementTol = 2e-5;          // rad, rad/s: runs at accuracy 1e-8 over 0.3 s with contact
+constexpr double kSampleTimeTol_s = 1e-12;
+const char* const kIntegrators[] = {"rk-merson", "cpodes", "cvode"};
+
+// Planar finger with gravity pushed by constant joint torques into a wall at
+// x = xe (outward normal -x), starting at rest at q = (-0.3, 0.6): tip at x = 0.09553 m.
+struct PushRun {
+  SimulationResult result;
+  Eigen::Vector2d q_end, u_end;
+  double max_penetration_m = 0;
+  std::vector<double> sample_times;
+};
+
+PushRun runPush(const std::string& integrator, double Ke, double t_final, double accuracy) {
+  HandModel model(planarFinger(), planarOptions(true));
+  ContactOptions copt;
+  ContactModel contact(model,
+                       {makeWall("wall", SimTK::Vec3(0.0975, 0, 0), SimTK::UnitVec3(-1, 0, 0),
+                                 material(Ke, 2 * std::sqrt(Ke * 0.01) * 0.2, 0.3))},
+                       {fingertipPoint("tip")}, copt);
+  addJointTorque(model, "j1", 0.05);
+  addJointTorque(model, "j2", -0.06);
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setPlanarState(model, s, Eigen::Vector2d(-0.3, 0.6), Eigen::Vector2d(0, 0));
+  contact.checkInitialState(s);
+  SimulationOptions sim;
+  sim.integrator = integrator;
+  sim.t_final_s = t_final;
+  sim.sample_dt_s = 0.01;
+  sim.accuracy = accuracy;
+  sim.events = contact.eventFunctions();
+  PushRun run;
+  run.result = simulate(model, s, sim, [&](const SimTK::State& st) {
+    run.sample_times.push_back(st.getTime());
+    run.max_penetration_m = std::max(run.max_penetration_m, contact.report(st)[0].penetration_m);
+  });
+  run.q_end = planarQ(model, s);
+  run.u_end = planarU(model, s);
+  return run;
+}
+
+TEST(Integrators, SamplesAreDeliveredExactlyAtSampleTimes) {
+  for (const char* name : kIntegrators) {
+    const PushRun run = runPush(name, 1e4, 0.1, 1e-6);
+    ASSERT_EQ(run.result.status, RunStatus::Ok) << name << ": " << run.result.reason;
+    ASSERT_EQ(run.sample_times.size(), 11u) << name;
+    for (size_t k = 0; k < run.sample_times.size(); ++k)
+      EXPECT_NEAR(run.sample_times[k], 0.01 * k, kSampleTimeTol_s) << name;
+    EXPECT_GT(run.result.stats.steps, 0) << name;
+    EXPECT_GT(run.result.stats.rhs_evaluations, run.result.stats.steps) << name;
+  }
+}
+
+TEST(Integrators, CvodeLocatesContactOnsetAtTheAnalyticTime) {
+  // No gravity: the straight finger spins about j1 at ω (q2 = 0 stays an exact
+  // solution: link 2's centripetal load passes through j2). The tip (radius
+  // l1 + l2) reaches the wall z = zw at t* = asin(zw / (l1 + l2)) / ω.
+  const double omega = 1.3, zw = 0.05, L = 0.1;
+  HandModel model(planarFinger(), planarOptions(false));
+  ContactModel contact(model, {makeWall("wall", SimTK::Vec3(0, 0, zw), SimTK::UnitVec3(0, 0, -1), material(1e5, 10))},
+                       {fingertipPoint("tip")});
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setPlanarState(model, s, Eigen::Vector2d(0, 0), Eigen::Vector2d(omega, 0));
+  SimulationOptions sim;
+  sim.integrator = "cvode";
+  sim.t_final_s = 0.5;
+  sim.sample_dt_s = 0.05;
+  sim.accuracy = 1e-10;
+  sim.events = contact.eventFunctions();
+  const SimulationResult res = simulate(model, s, sim, [](const SimTK::State&) {});
+  ASSERT_EQ(res.status, RunStatus::Ok) << res.reason;
+  ASSERT_GE(res.root_times_s.size(), 1u);
+  const double t_star = std::asin(zw / L) / omega;
+  EXPECT_NEAR(res.root_times_s[0], t_star, kEventTimeTol_s);
+  std::printf("first contact: CVODE %.12f s, analytic %.12f s, diff %.2e s\n", res.root_times_s[0], t_star,
+              res.root_times_s[0] - t_star);
+}
+
+TEST(Integrators, CvodeCpodesAndRkMersonAgreeOnAContactRun) {
+  const PushRun ref = runPush("rk-merson", 1e5, 0.3, 1e-8);
+  ASSERT_EQ(ref.result.status, RunStatus::Ok) << ref.result.reason;
+  ASSERT_GT(ref.max_penetration_m, 0) << "the finger never reached the wall";
+  for (const char* name : {"cpodes", "cvode"}) {
+    const PushRun run = runPush(name, 1e5, 0.3, 1e-8);
+    ASSERT_EQ(run.result.status, RunStatus::Ok) << name << ": " << run.result.reason;
+    EXPECT_LT((run.q_end - ref.q_end).lpNorm<Eigen::Infinity>(), kAgreementTol) << name;
+    EXPECT_LT((run.u_end - ref.u_end).lpNorm<Eigen::Infinity>(), kAgreementTol) << name;
+    std::printf("%s vs rk-merson: |dq| = %.2e rad, |du| = %.2e rad/s\n", name,
+                (run.q_end - ref.q_end).lpNorm<Eigen::Infinity>(), (run.u_end - ref.u_end).lpNorm<Eigen::Infinity>());
+  }
+}
+
+TEST(Integrators, EachIntegratorPassesStiffnessFrom1e3To1e8) {
+  for (const char* name : kIntegrators) {
+    for (double Ke : {1e3, 1e4, 1e5, 1e6, 1e7, 1e8}) {
+      const PushRun run = runPush(name, Ke, 0.08, 1e-5);
+      EXPECT_EQ(run.result.status, RunStatus::Ok) << name << " Ke = " << Ke << ": " << run.result.reason;
+      EXPECT_GT(run.max_penetration_m, 0) << name << " Ke = " << Ke;
+      EXPECT_TRUE(std::isfinite(run.q_end.norm())) << name << " Ke = " << Ke;
+    }
+  }
+}
+
+TEST(Integrators, CvodeKeepsBarrettMimicCouplings) {
+  HandModel model(testing::barrettHand(), ModelOptions{});
+  ASSERT_GT(model.numCouplings(), 0);
+  for (const char* j : {"f1_j2", "f2_j2", "f3_j2"}) addJointTorque(model, j, 0.05);
+  addJointTorque(model, "f1_spread", 0.02);
+  model.finalize();
+  SimTK::State s = model.makeState();
+  SimulationOptions sim;
+  sim.integrator = "cvode";
+  sim.t_final_s = 0.5;
+  sim.sample_dt_s = 0.01;
+  sim.accuracy = 1e-6;
+  double max_err = 0, max_motion = 0;
+  const SimulationResult res = simulate(model, s, sim, [&](const SimTK::State& st) {
+    for (const JointInfo& ji : model.joints()) {
+      if (!ji.coupled) continue;
+      const double q_l = st.getQ()[model.joints()[ji.leader].q_index];
+      // q_f = m q_l + o
+      max_err = std::max(max_err, std::abs(st.getQ()[ji.q_index] - (ji.multiplier * q_l + ji.offset)));
+      max_motion = std::max(max_motion, std::abs(q_l));
+    }
+  });
+  ASSERT_EQ(res.status, RunStatus::Ok) << res.reason;
+  EXPECT_GT(max_motion, 0.1) << "the fingers should have closed";
+  EXPECT_LT(max_err, kCouplingTol_rad);
+  EXPECT_GT(res.stats.projections, 0);
+  std::printf("Barrett under cvode: max coupling error %.2e rad, proximal travel %.3f rad\n", max_err, max_motion);
+}
+
+// A force that turns NaN at t >= t_bad: every integrator must stop with Failed.
+class NanAfter : public SimTK::Force::Custom::Implementation {
+ public:
+  explicit NanAfter(double t_bad) : t_bad_(t_bad) {}
+  void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
+                 SimTK::Vector& mobilityForces) const override {
+    if (s.getTime() >= t_bad_) mobilityForces[0] += std::numeric_limits<double>::quiet_NaN();
+  }
+  SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+
+ private:
+  double t_bad_;
+};
+
+TEST(Integrators, NonFiniteForcesEndTheRunAsFailed) {
+  const double t_bad = 0.1;
+  for (const char* name : kIntegrators) {
+    HandModel model(planarFinger(), planarOptions(true));
+    SimTK::Force::Custom(model.forces(), new NanAfter(t_bad));
+    model.finalize();
+    SimTK::State s = model.makeState();
+    SimulationOptions sim;
+    sim.integrator = name;
+    sim.t_final_s = 0.3;
+    sim.sample_dt_s = 0.01;
+    double last_sample = -1;
+    const SimulationResult res = simulate(model, s, sim, [&](const SimTK::State& st) { last_sample = st.getTime(); });
+    EXPECT_EQ(res.status, RunStatus::Failed) << name;
+    EXPECT_FALSE(res.reason.empty()) << name;
+    EXPECT_LE(res.t_end_s, t_bad + 1e-6) << name << ": " << res.reason;
+    EXPECT_NEAR(last_sample, 0.1, 0.01 + 1e-9) << name;  // samples before the failure were delivered
+    std::printf("%s: failed at t = %.6f s: %s\n", name, res.t_end_s, res.reason.c_str());
+  }
+}
+
+TEST(Integrators, BadOptionsAreErrors) {
+  HandModel model(planarFinger(), planarOptions(true));
+  model.finalize();
+  SimTK::State s = model.makeState();
+  SimulationOptions sim;
+  sim.integrator = "euler";
+  try {
+    simulate(model, s, sim, [](const SimTK::State&) {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("euler"), std::string::npos);
+  }
+  sim.integrator = "cvode";
+  sim.sample_dt_s = 0;
+  try {
+    simulate(model, s, sim, [](const SimTK::State&) {});
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("sample_dt_s"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace handsim
