@@ -215,6 +215,7 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
   settings.min_step = o.min_step_s;
   settings.max_step = o.max_step_s;
   settings.stop_time = o.t_final_s;
+  system.realize(state, SimTK::Stage::Position);
   if (o.events.on_start) o.events.on_start(state);
   ode.state = state;
   std::vector<double> y(n);
