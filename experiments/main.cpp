@@ -39,7 +39,7 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "Run one experiment config: DIR/trajectory.csv + DIR/meta.json");
   run_cmd->add_option("CONFIG", config_path, "YAML config")->required();
   run_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
-  run_cmd->add_flag("--plot", do_plot, "Also make the figures (plots/run_figures.py)");
+  run_cmd->add_flag("--plot", do_plot, "Also make the figures (plots/paper_figures.py --run)");
 
   handsim::SweepOptions sweep_opt;
   std::string shard_spec;
@@ -76,7 +76,7 @@ int main(int argc, char** argv) {
       const handsim::RunOutcome oc = handsim::runExperiment(cfg, out);
       std::cout << "run: " << oc.status << " at t = " << oc.t_end_s << " s"
                 << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
-      if (do_plot && cfg.output.plots) plot("run_figures.py " + out + " --out " + out);
+      if (do_plot && cfg.output.plots) plot("paper_figures.py --run " + out + " --out " + out);
       return oc.ok ? 0 : 3;
     } else if (*sweep_cmd) {
       if (!shard_spec.empty()) sweep_opt.shard = handsim::parseShard(shard_spec);
