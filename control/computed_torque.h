@@ -1,0 +1,74 @@
+// Joint-space computed-torque PD (seed 002 eqs. 14-16; reference README §1)
+// on the actuated DOFs of any HandModel:
+//   e = q_d - q,  v_a = q̈_d + Kd ė + Kp e                          (na)
+//   u̇ = S v_a,  f = M(q) u̇ + C(q,u) + G(q)   (Simbody inverse dynamics, nu)
+//   tau_a = Sᵀ f                                                    (na)
+// S is the coupling map u = S u_a (HandModel::couplingMatrix). With the
+// controller's model equal to the plant, the reduced closed loop is exactly
+// ë + Kd ė + Kp e = 0 per actuated DOF.
+#pragma once
+#include <memory>
+#include <vector>
+
+#include "control/hand_controller.h"
+#include "control/reference_trajectory.h"
+#include "model/hand_model.h"
+#include "model/simbody.h"
+
+namespace handsim {
+
+/// Preallocated scratch and the coupling map of one model (no allocation per call).
+class InverseDynamicsWorkspace {
+ public:
+  explicit InverseDynamicsWorkspace(const HandModel& model);
+  /// tau_a = Sᵀ (M S v_a + C(q,u) + G(q)) at `state` (realized to Velocity).
+  /// Gravity enters as applied body forces (Force::Gravity::getBodyForces) so
+  /// calcResidualForceIgnoringConstraints returns M u̇ + C - Jᵀ F_g = M u̇ + C + G.
+  void computedTorque(const SimTK::State& state, const SimTK::Vector& v_a, SimTK::Vector& tau_a);
+  /// b_a = Sᵀ (C(q,u) + G(q)): the bias torque (u̇ = 0).
+  void biasTorque(const SimTK::State& state, SimTK::Vector& b_a);
+  /// M_a = Sᵀ M S (na x na), the mass matrix of the actuated coordinates.
+  void reducedMassMatrix(const SimTK::State& state, SimTK::Matrix& M_a);
+  /// y = S x (na -> nu) and x = Sᵀ y (nu -> na).
+  void expand(const SimTK::Vector& x_a, SimTK::Vector& y) const;
+  void reduce(const SimTK::Vector& y, SimTK::Vector& x_a) const;
+  int na() const { return na_; }
+  int nu() const { return nu_; }
+
+ private:
+  const HandModel& model_;
+  int na_ = 0, nu_ = 0;
+  std::vector<int> act_of_u_;       // actuated index driving u (-1: none)
+  std::vector<double> mult_of_u_;   // S(u, act_of_u)
+  SimTK::Vector udot_, zero_f_, residual_;
+  SimTK::Matrix M_;
+};
+
+/// Joint computed torque tracking a JointReference (size na).
+class JointComputedTorque : public HandController {
+ public:
+  /// Throws std::invalid_argument on a reference of the wrong size, bad gains
+  /// (negative, non-finite, wrong count: the message names the joint), bad
+  /// torque limits or mismatch factors.
+  JointComputedTorque(const HandModel& plant, std::shared_ptr<const JointReference> reference, const JointGains& gains,
+                      const ControllerOptions& options = {});
+  const JointGains& gains() const { return gains_; }
+
+ protected:
+  void computeCommand(const SimTK::State& plant_state, ControlSample& out) const override;
+  /// The reference the law tracks (IK-based Cartesian control substitutes its own).
+  const JointReference& reference() const { return *reference_; }
+
+ private:
+  std::shared_ptr<const JointReference> reference_;
+  JointGains gains_;
+  mutable InverseDynamicsWorkspace ws_;
+  mutable SimTK::Vector v_;
+};
+
+/// Builds a JointComputedTorque, adds it to plant.forces() (before
+/// plant.finalize()) and returns it for logging with sample().
+JointComputedTorque& addJointComputedTorque(HandModel& plant, std::shared_ptr<const JointReference> reference,
+                                            const JointGains& gains, const ControllerOptions& options = {});
+
+}  // namespace handsim

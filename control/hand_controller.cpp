@@ -1,0 +1,122 @@
+#include "control/hand_controller.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace handsim {
+
+JointGains gainsFromNaturalFrequency(const std::vector<double>& wn_rad_per_s, const std::vector<double>& zeta) {
+  if (wn_rad_per_s.size() != zeta.size())
+    throw std::invalid_argument("gainsFromNaturalFrequency: " + std::to_string(wn_rad_per_s.size()) +
+                                " natural frequencies but " + std::to_string(zeta.size()) + " damping ratios");
+  JointGains g;
+  for (size_t i = 0; i < zeta.size(); ++i) {
+    // Kp = ωn², Kd = 2 ζ ωn; a negative ωn or ζ gives a negative Kd, rejected by validateGains
+    g.kp_per_s2.push_back(wn_rad_per_s[i] * wn_rad_per_s[i] * (wn_rad_per_s[i] < 0 ? -1 : 1));
+    g.kd_per_s.push_back(2 * zeta[i] * wn_rad_per_s[i]);
+  }
+  return g;
+}
+
+JointGains uniformGains(int n, double wn_rad_per_s, double zeta) {
+  return gainsFromNaturalFrequency(std::vector<double>(n, wn_rad_per_s), std::vector<double>(n, zeta));
+}
+
+void validateGains(const std::vector<double>& kp, const std::vector<double>& kd,
+                   const std::vector<std::string>& names, const std::string& what) {
+  const size_t n = names.size();
+  if (kp.size() != n || kd.size() != n) {
+    std::string list;
+    for (const auto& nm : names) list += (list.empty() ? "" : ", ") + nm;
+    throw std::invalid_argument(what + ": expected " + std::to_string(n) + " gains (one per DOF: " + list +
+                                "), got Kp " + std::to_string(kp.size()) + ", Kd " + std::to_string(kd.size()));
+  }
+  for (size_t i = 0; i < n; ++i) {
+    for (auto [val, gname] : {std::pair<double, const char*>{kp[i], "Kp"}, {kd[i], "Kd"}}) {
+      if (!std::isfinite(val) || val < 0)
+        throw std::invalid_argument(what + ": " + gname + " for '" + names[i] + "' must be finite and >= 0, got " +
+                                    std::to_string(val));
+    }
+  }
+}
+
+std::vector<double> torqueLimitsFromUrdf(const HandModel& model) {
+  std::vector<double> lim;
+  for (int ji : model.actuatedJoints()) {
+    const double e = model.joints()[ji].effort;
+    lim.push_back(e > 0 ? e : std::numeric_limits<double>::infinity());
+  }
+  return lim;
+}
+
+int ControlSample::numSaturated() const {
+  int n = 0;
+  for (bool b : saturated) n += b ? 1 : 0;
+  return n;
+}
+
+HandController::HandController(const HandModel& plant, const ControllerOptions& options)
+    : plant_(plant), cmodel_(plant, options.mismatch), saturate_(options.saturate) {
+  const HandModel& cm = cmodel_.model();
+  for (int ji : cm.actuatedJoints()) {
+    names_.push_back(cm.joints()[ji].name);
+    act_u_.push_back(cm.joints()[ji].q_index);  // pin/slider: u index == q index
+  }
+  limits_ = options.torque_limit.empty() ? torqueLimitsFromUrdf(cm) : options.torque_limit;
+  if (static_cast<int>(limits_.size()) != numActuated())
+    throw std::invalid_argument("controller: expected " + std::to_string(numActuated()) +
+                                " torque limits (one per actuated DOF), got " + std::to_string(limits_.size()));
+  for (int a = 0; a < numActuated(); ++a)
+    if (!(limits_[a] >= 0))
+      throw std::invalid_argument("controller: torque limit for '" + names_[a] + "' must be >= 0 (inf = none), got " +
+                                  std::to_string(limits_[a]));
+  sat_events_.assign(numActuated(), 0);
+}
+
+void HandController::readActuated(const SimTK::State& s, ControlSample& out) const {
+  const int na = numActuated();
+  ensureSize(out.q, na);
+  ensureSize(out.qdot, na);
+  for (int a = 0; a < na; ++a) {
+    out.q[a] = s.getQ()[act_u_[a]];
+    out.qdot[a] = s.getU()[act_u_[a]];
+  }
+}
+
+void HandController::saturate(ControlSample& out) const {
+  const int na = numActuated();
+  ensureSize(out.tau, na);
+  if (static_cast<int>(out.saturated.size()) != na) out.saturated.assign(na, false);
+  for (int a = 0; a < na; ++a) {
+    // tau = clamp(tau_cmd, -limit, +limit)
+    const double lim = limits_[a], t = out.tau_cmd[a];
+    out.saturated[a] = std::abs(t) > lim;
+    out.tau[a] = (saturate_ && out.saturated[a]) ? std::copysign(lim, t) : t;
+  }
+}
+
+ControlSample HandController::sample(const SimTK::State& plant_state) const {
+  cmodel_.checkPlant(plant_);
+  ControlSample out;
+  out.t_s = plant_state.getTime();
+  computeCommand(plant_state, out);
+  saturate(out);
+  return out;
+}
+
+void HandController::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
+                               SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
+  if (state.getNQ() != cmodel_.scratch().getNQ() || state.getNU() != cmodel_.scratch().getNU())
+    throw std::invalid_argument("controller: plant state of " + plant_.description().source +
+                                " does not match the controller model");
+  scratch_.t_s = state.getTime();
+  computeCommand(state, scratch_);
+  saturate(scratch_);
+  // f[u_a] += tau_a (leader coordinates only)
+  for (int a = 0; a < numActuated(); ++a) {
+    mobilityForces[act_u_[a]] += scratch_.tau[a];
+    if (scratch_.saturated[a]) ++sat_events_[a];
+  }
+}
+
+}  // namespace handsim
