@@ -17,10 +17,12 @@
 
 namespace handsim {
 
-/// Preallocated scratch and the coupling map of one model (no allocation per call).
+/// Inverse dynamics on the actuated coordinates, with preallocated scratch
+/// (no allocation per call).
 class InverseDynamicsWorkspace {
  public:
-  explicit InverseDynamicsWorkspace(const HandModel& model);
+  /// `model` supplies M, C and gravity; `map` the coupling S. Both must outlive this.
+  InverseDynamicsWorkspace(const HandModel& model, const ActuationMap& map);
   /// tau_a = Sᵀ (M S v_a + C(q,u) + G(q)) at `state` (realized to Velocity).
   /// Gravity enters as applied body forces (Force::Gravity::getBodyForces) so
   /// calcResidualForceIgnoringConstraints returns M u̇ + C - Jᵀ F_g = M u̇ + C + G.
@@ -29,17 +31,11 @@ class InverseDynamicsWorkspace {
   void biasTorque(const SimTK::State& state, SimTK::Vector& b_a);
   /// M_a = Sᵀ M S (na x na), the mass matrix of the actuated coordinates.
   void reducedMassMatrix(const SimTK::State& state, SimTK::Matrix& M_a);
-  /// y = S x (na -> nu) and x = Sᵀ y (nu -> na).
-  void expand(const SimTK::Vector& x_a, SimTK::Vector& y) const;
-  void reduce(const SimTK::Vector& y, SimTK::Vector& x_a) const;
-  int na() const { return na_; }
-  int nu() const { return nu_; }
+  const ActuationMap& actuation() const { return map_; }
 
  private:
   const HandModel& model_;
-  int na_ = 0, nu_ = 0;
-  std::vector<int> act_of_u_;       // actuated index driving u (-1: none)
-  std::vector<double> mult_of_u_;   // S(u, act_of_u)
+  const ActuationMap& map_;
   SimTK::Vector udot_, zero_f_, residual_;
   SimTK::Matrix M_;
 };

@@ -33,23 +33,66 @@ HandDescription perturbDescription(const HandDescription& desc, const ModelMisma
   return out;
 }
 
-ControllerModel::ControllerModel(const HandModel& plant, const ModelMismatch& mismatch) {
-  ModelOptions opt = plant.options();
-  opt.joint_limit_stops = false;
-  opt.joint_damping = false;
-  model_ = std::make_unique<HandModel>(perturbDescription(plant.description(), mismatch), opt);
-  model_->finalize();
-  state_ = model_->makeState();
+void ActuationMap::expand(const SimTK::Vector& x_a, SimTK::Vector& y) const {
+  // y = S x_a
+  const double* x = vecData(x_a);
+  double* out = vecData(y);
+  for (int u = 0; u < nu(); ++u) out[u] = act_of_u[u] >= 0 ? mult_of_u[u] * x[act_of_u[u]] : 0.0;
 }
 
-void ControllerModel::checkPlant(const HandModel& plant) const {
+void ActuationMap::reduce(const SimTK::Vector& y, SimTK::Vector& x_a) const {
+  // x_a = Sᵀ y
+  const double* in = vecData(y);
+  double* x = vecData(x_a);
+  for (int a = 0; a < na(); ++a) x[a] = 0;
+  for (int u = 0; u < nu(); ++u)
+    if (act_of_u[u] >= 0) x[act_of_u[u]] += mult_of_u[u] * in[u];
+}
+
+ControllerModel::ControllerModel(const HandModel& plant, const ModelMismatch& mismatch)
+    : plant_(plant), shares_plant_(mismatch.exact()) {
+  ModelOptions opt = plant.options();
+  opt.enforce_mimic = false;
+  opt.joint_limit_stops = false;
+  opt.joint_damping = false;
+  copy_ = std::make_unique<HandModel>(perturbDescription(plant.description(), mismatch), opt);
+  copy_->finalize();
+  state_ = copy_->makeState();
+  scratch_ = state_;
+  // Coupling structure from the plant's joints (valid before its finalize),
+  // u indices from the copy (same mobilizers in the same order).
   const auto& pj = plant.joints();
-  const auto& cj = model_->joints();
-  if (!plant.finalized())
-    throw std::invalid_argument("ControllerModel: plant " + plant.description().source + " is not finalized");
-  if (pj.size() != cj.size() || plant.system().getDefaultState().getNQ() != state_.getNQ())
+  const auto& cj = copy_->joints();
+  if (pj.size() != cj.size())
     throw std::invalid_argument("ControllerModel: controller model of " + plant.description().source +
-                                " has a different topology from the plant");
+                                " has a different number of joints");
+  map_.act_of_u.assign(state_.getNU(), -1);
+  map_.mult_of_u.assign(state_.getNU(), 0.0);
+  for (int ji : plant.actuatedJoints()) {
+    map_.names.push_back(pj[ji].name);
+    map_.u_of_act.push_back(cj[ji].q_index);
+  }
+  for (size_t ji = 0; ji < pj.size(); ++ji) {
+    if (pj[ji].type == JointType::Fixed) continue;
+    const int u = cj[ji].q_index;
+    if (pj[ji].actuated_index >= 0) {
+      map_.act_of_u[u] = pj[ji].actuated_index;
+      map_.mult_of_u[u] = 1;
+    } else if (pj[ji].coupled) {
+      map_.act_of_u[u] = pj[pj[ji].leader].actuated_index;
+      map_.mult_of_u[u] = pj[ji].multiplier;
+    }
+  }
+}
+
+void ControllerModel::checkPlant() const {
+  const auto& pj = plant_.joints();
+  const auto& cj = copy_->joints();
+  if (!plant_.finalized())
+    throw std::invalid_argument("ControllerModel: plant " + plant_.description().source + " is not finalized");
+  if (plant_.system().getDefaultState().getNQ() != state_.getNQ())
+    throw std::invalid_argument("ControllerModel: controller model of " + plant_.description().source +
+                                " has a different number of q from the plant");
   for (size_t i = 0; i < pj.size(); ++i)
     if (pj[i].name != cj[i].name || pj[i].q_index != cj[i].q_index)
       throw std::invalid_argument("ControllerModel: joint '" + pj[i].name +
@@ -57,10 +100,11 @@ void ControllerModel::checkPlant(const HandModel& plant) const {
 }
 
 const SimTK::State& ControllerModel::sync(const SimTK::State& plant_state) const {
+  if (shares_plant_) return plant_state;
   state_.setTime(plant_state.getTime());
   state_.updQ() = plant_state.getQ();
   state_.updU() = plant_state.getU();
-  model_->system().realize(state_, SimTK::Stage::Velocity);
+  copy_->system().realize(state_, SimTK::Stage::Velocity);
   return state_;
 }
 

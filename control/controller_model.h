@@ -1,22 +1,33 @@
-// The controller's own model of the hand: a HandModel built from a (possibly
-// perturbed) copy of the plant's HandDescription, with its own State. Each
-// evaluation copies the plant's t, q, u into that State and realizes it to
-// Stage::Velocity, so M, C, G come from the controller's belief, not the plant.
+// The controller's model of the hand and the map from actuator commands to
+// mobility forces.
 //
-// Model mismatch (robustness studies): link masses and inertias scaled (globally
-// and/or per link), joint-origin translations scaled (link lengths). The
-// controller model keeps the plant's topology (same joints, same q order) but
-// drops joint stops and dampers: the control laws use only M, C and gravity.
+// Exact model (no mismatch): the control law evaluates M, C, G on the plant's
+// own State (already realized to Velocity when Simbody asks for forces): no
+// copy, nothing to keep in step. With a model mismatch, the controller owns a
+// HandModel built from a perturbed copy of the plant's HandDescription and its
+// own State; each evaluation copies the plant's t, q, u into that State and
+// realizes it to Stage::Velocity, so M, C, G come from the controller's belief.
+//
+// The private model is built without coupling constraints, joint stops or
+// dampers: the laws use only M, C and gravity (inverse dynamics ignores
+// constraints anyway), and the coupling map S is applied explicitly. Its q
+// order is the plant's (same joints, same mobilizers): checked by checkPlant().
 #pragma once
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "model/hand_description.h"
 #include "model/hand_model.h"
 #include "model/simbody.h"
 
 namespace handsim {
+
+/// Raw element access for the hot paths (SimTK::Vector's operator[] goes
+/// through an out-of-line helper). Vectors here are contiguous.
+inline const double* vecData(const SimTK::Vector& v) { return v.getContiguousScalarData(); }
+inline double* vecData(SimTK::Vector& v) { return v.updContiguousScalarData(); }
 
 struct ModelMismatch {
   double mass_scale = 1;                           ///< every link's mass and inertia × this
@@ -30,27 +41,50 @@ struct ModelMismatch {
 /// link_mass_scale key names no link (the message names the key).
 HandDescription perturbDescription(const HandDescription& desc, const ModelMismatch& mismatch);
 
+/// The plant's actuated coordinates and coupling u = S u_a, as index lists.
+struct ActuationMap {
+  std::vector<std::string> names;   ///< actuated joint names (DOF order)
+  std::vector<int> u_of_act;        ///< u index of each actuated DOF (its leader coordinate)
+  std::vector<int> act_of_u;        ///< actuated DOF driving each u, -1 if none
+  std::vector<double> mult_of_u;    ///< S(u, act_of_u[u])
+  int na() const { return static_cast<int>(names.size()); }
+  int nu() const { return static_cast<int>(act_of_u.size()); }
+  /// y = S x (na -> nu);  x = Sᵀ y (nu -> na). No allocation.
+  void expand(const SimTK::Vector& x_a, SimTK::Vector& y) const;
+  void reduce(const SimTK::Vector& y, SimTK::Vector& x_a) const;
+};
+
 class ControllerModel {
  public:
-  /// Builds (and finalizes) the controller's model from plant.description()
-  /// perturbed by `mismatch`, with the plant's gravity, root pose and mimic
-  /// setting. The plant need not be finalized yet (controllers are added
-  /// before plant.finalize()); same description => same q order.
+  /// The plant need not be finalized yet (controllers are added before
+  /// plant.finalize()). Throws std::invalid_argument on a bad mismatch.
   ControllerModel(const HandModel& plant, const ModelMismatch& mismatch);
-  /// Checks the plant (now finalized) has the controller model's joints at the
-  /// same q indices. Throws std::invalid_argument naming the joint.
-  void checkPlant(const HandModel& plant) const;
 
-  const HandModel& model() const { return *model_; }
-  /// Copies the plant state's t, q, u into the controller's State and realizes
-  /// it to Stage::Velocity. No allocation. Returns the controller State.
+  /// True when the law runs on the plant's own State (exact model).
+  bool sharesPlant() const { return shares_plant_; }
+  /// The model whose M, C, G the law uses (the plant, or the perturbed copy).
+  const HandModel& dynamicsModel() const { return shares_plant_ ? plant_ : *copy_; }
+  /// The private (unconstrained, possibly perturbed) copy; always built.
+  const HandModel& copy() const { return *copy_; }
+  const ActuationMap& actuation() const { return map_; }
+
+  /// State to evaluate the law on: the plant state itself (exact model), or
+  /// the private State with the plant's t, q, u copied in and realized to
+  /// Velocity (no allocation). `plant_state` must be realized to Velocity.
   const SimTK::State& sync(const SimTK::State& plant_state) const;
-  /// The controller's State for other scratch uses (e.g. IK Jacobians).
-  SimTK::State& scratch() const { return state_; }
+  /// A private State of copy() for scratch uses (e.g. Jacobians at IK poses).
+  SimTK::State& scratch() const { return scratch_; }
+
+  /// Checks the (finalized) plant has the copy's joints at the same q
+  /// indices. Throws std::invalid_argument naming the joint.
+  void checkPlant() const;
 
  private:
-  std::unique_ptr<HandModel> model_;
-  mutable SimTK::State state_;
+  const HandModel& plant_;
+  std::unique_ptr<HandModel> copy_;
+  bool shares_plant_ = true;
+  ActuationMap map_;
+  mutable SimTK::State state_, scratch_;
 };
 
 }  // namespace handsim

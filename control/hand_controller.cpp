@@ -57,12 +57,9 @@ int ControlSample::numSaturated() const {
 
 HandController::HandController(const HandModel& plant, const ControllerOptions& options)
     : plant_(plant), cmodel_(plant, options.mismatch), saturate_(options.saturate) {
-  const HandModel& cm = cmodel_.model();
-  for (int ji : cm.actuatedJoints()) {
-    names_.push_back(cm.joints()[ji].name);
-    act_u_.push_back(cm.joints()[ji].q_index);  // pin/slider: u index == q index
-  }
-  limits_ = options.torque_limit.empty() ? torqueLimitsFromUrdf(cm) : options.torque_limit;
+  names_ = cmodel_.actuation().names;
+  act_u_ = cmodel_.actuation().u_of_act;
+  limits_ = options.torque_limit.empty() ? torqueLimitsFromUrdf(plant) : options.torque_limit;
   if (static_cast<int>(limits_.size()) != numActuated())
     throw std::invalid_argument("controller: expected " + std::to_string(numActuated()) +
                                 " torque limits (one per actuated DOF), got " + std::to_string(limits_.size()));
@@ -77,9 +74,13 @@ void HandController::readActuated(const SimTK::State& s, ControlSample& out) con
   const int na = numActuated();
   ensureSize(out.q, na);
   ensureSize(out.qdot, na);
+  const double* q = vecData(s.getQ());
+  const double* u = vecData(s.getU());
+  double* oq = vecData(out.q);
+  double* ou = vecData(out.qdot);
   for (int a = 0; a < na; ++a) {
-    out.q[a] = s.getQ()[act_u_[a]];
-    out.qdot[a] = s.getU()[act_u_[a]];
+    oq[a] = q[act_u_[a]];
+    ou[a] = u[act_u_[a]];
   }
 }
 
@@ -87,16 +88,18 @@ void HandController::saturate(ControlSample& out) const {
   const int na = numActuated();
   ensureSize(out.tau, na);
   if (static_cast<int>(out.saturated.size()) != na) out.saturated.assign(na, false);
+  const double* cmd = vecData(out.tau_cmd);
+  double* tau = vecData(out.tau);
   for (int a = 0; a < na; ++a) {
     // tau = clamp(tau_cmd, -limit, +limit)
-    const double lim = limits_[a], t = out.tau_cmd[a];
+    const double lim = limits_[a], t = cmd[a];
     out.saturated[a] = std::abs(t) > lim;
-    out.tau[a] = (saturate_ && out.saturated[a]) ? std::copysign(lim, t) : t;
+    tau[a] = (saturate_ && out.saturated[a]) ? std::copysign(lim, t) : t;
   }
 }
 
 ControlSample HandController::sample(const SimTK::State& plant_state) const {
-  cmodel_.checkPlant(plant_);
+  cmodel_.checkPlant();
   ControlSample out;
   out.t_s = plant_state.getTime();
   computeCommand(plant_state, out);
@@ -113,8 +116,10 @@ void HandController::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::
   computeCommand(state, scratch_);
   saturate(scratch_);
   // f[u_a] += tau_a (leader coordinates only)
+  double* f = vecData(mobilityForces);
+  const double* tau = vecData(scratch_.tau);
   for (int a = 0; a < numActuated(); ++a) {
-    mobilityForces[act_u_[a]] += scratch_.tau[a];
+    f[act_u_[a]] += tau[a];
     if (scratch_.saturated[a]) ++sat_events_[a];
   }
 }

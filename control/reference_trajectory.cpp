@@ -15,6 +15,8 @@ void requirePositiveFinite(double v, const std::string& what) {
 
 int dim(const SimTK::Vector& v) { return v.size(); }
 int dim(const SimTK::Vec3&) { return 3; }
+double* data(SimTK::Vector& v) { return v.updContiguousScalarData(); }
+double* data(SimTK::Vec3& v) { return &v[0]; }
 bool allFinite(const SimTK::Vector& v) {
   for (int i = 0; i < v.size(); ++i)
     if (!std::isfinite(v[i])) return false;
@@ -50,12 +52,16 @@ class Blend {
     }
     if (spec_.shape == ProfileShape::Exponential) requirePositiveFinite(spec_.time_constant_s, "reference: time constant T");
     nseg_ = static_cast<int>(np) - 1;
+    for (const V& p : spec_.points)
+      for (int k = 0; k < size(); ++k) points_flat_.push_back(p[k]);
     // a_0 = p_0; a_{i+1} = a_i + (p_{i+1} - a_i) s_i(t_{i+1})
     start_.push_back(spec_.points[0]);
     for (int i = 0; i + 1 < nseg_; ++i) {
       const Profile pr = profile(i, spec_.times_s[i + 1]);
       start_.push_back(start_[i] + (spec_.points[i + 1] - start_[i]) * pr.s);
     }
+    for (const V& a : start_)
+      for (int k = 0; k < size(); ++k) start_flat_.push_back(a[k]);
   }
 
   int size() const { return dim(spec_.points[0]); }
@@ -63,10 +69,12 @@ class Blend {
 
   // x = a_i + (p_{i+1} - a_i) s,  ẋ = (p_{i+1} - a_i) ṡ,  ẍ = (p_{i+1} - a_i) s̈
   template <class Out>
-  void evaluate(double t, Out& x, Out& xd, Out& xdd) const {
+  void evaluate(double t, Out& x_out, Out& xd_out, Out& xdd_out) const {
+    const int n = size();
+    double *x = data(x_out), *xd = data(xd_out), *xdd = data(xdd_out);
     if (t < spec_.times_s[0]) {
-      for (int k = 0; k < size(); ++k) {
-        x[k] = spec_.points[0][k];
+      for (int k = 0; k < n; ++k) {
+        x[k] = points_flat_[k];
         xd[k] = 0;
         xdd[k] = 0;
       }
@@ -75,9 +83,9 @@ class Blend {
     int i = 0;
     while (i + 1 < nseg_ && t >= spec_.times_s[i + 1]) ++i;
     const Profile pr = profile(i, t);
-    const V& a = start_[i];
-    const V& b = spec_.points[i + 1];
-    for (int k = 0; k < size(); ++k) {
+    const double* a = &start_flat_[i * n];
+    const double* b = &points_flat_[(i + 1) * n];
+    for (int k = 0; k < n; ++k) {
       const double d = b[k] - a[k];
       x[k] = a[k] + d * pr.s;
       xd[k] = d * pr.sdot;
@@ -98,6 +106,7 @@ class Blend {
 
   BlendSpec<V> spec_;
   std::vector<V> start_;
+  std::vector<double> points_flat_, start_flat_;  // row k: point / segment start k
   int nseg_ = 0;
 };
 
