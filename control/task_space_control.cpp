@@ -1,0 +1,230 @@
+#include "control/task_space_control.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace handsim {
+
+namespace {
+
+// J_a = P J S (k x na) from Simbody's station Jacobian J (3 x nu).
+void reducedTaskJacobian(const SimTK::Matrix& J, const ActuationMap& map, const Eigen::MatrixXd& P,
+                         Eigen::MatrixXd& Ja) {
+  Eigen::Matrix<double, 3, Eigen::Dynamic> JS = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, map.na());
+  for (int u = 0; u < map.nu(); ++u) {
+    const int a = map.act_of_u[u];
+    if (a < 0) continue;
+    for (int r = 0; r < 3; ++r) JS(r, a) += J(r, u) * map.mult_of_u[u];
+  }
+  Ja.noalias() = P * JS;
+}
+
+Eigen::MatrixXd axesMatrix(const StationTask& t) {
+  const int k = static_cast<int>(t.axes_W.size());
+  if (k < 1 || k > 3)
+    throw std::invalid_argument("task on '" + t.link + "': expected 1 to 3 task axes, got " + std::to_string(k));
+  Eigen::MatrixXd P(k, 3);
+  for (int i = 0; i < k; ++i)
+    for (int c = 0; c < 3; ++c) P(i, c) = t.axes_W[i][c];
+  if (!(P * P.transpose()).isApprox(Eigen::MatrixXd::Identity(k, k), 1e-9))
+    throw std::invalid_argument("task on '" + t.link + "': task axes must be orthonormal");
+  return P;
+}
+
+void requireGain(double v, const std::string& what, const std::string& name) {
+  if (!std::isfinite(v) || v < 0)
+    throw std::invalid_argument(what + ": " + name + " must be finite and >= 0, got " + std::to_string(v));
+}
+
+// Station location and velocity in World.
+void stationKinematics(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
+                       SimTK::MobilizedBodyIndex mb, const SimTK::Vec3& p_B, SimTK::Vec3& p_W, SimTK::Vec3& v_W) {
+  const SimTK::MobilizedBody& body = matter.getMobilizedBody(mb);
+  p_W = body.findStationLocationInGround(s, p_B);
+  v_W = body.findStationVelocityInGround(s, p_B);
+}
+
+}  // namespace
+
+StationTask fingertipTask(const HandModel& model, const std::string& tip_link, const SimTK::Vec3& p_L) {
+  ControllerModel cm(model, ModelMismatch{});
+  const HandModel& copy = cm.copy();
+  const LinkInfo& li = copy.link(tip_link);
+  const ActuationMap& map = cm.actuation();
+  SimTK::State& s = cm.scratch();
+  // Jacobian columns at three configurations: their span is the task space.
+  Eigen::MatrixXd cols(3, 3 * map.na());
+  std::vector<bool> moves(map.na(), false);
+  const double qs[3][2] = {{0.0, 0.0}, {0.3, 0.6}, {0.7, -0.4}};
+  Eigen::MatrixXd P = Eigen::MatrixXd::Identity(3, 3), Ja;
+  SimTK::Matrix J;
+  for (int c = 0; c < 3; ++c) {
+    for (int u = 0; u < s.getNU(); ++u) s.updQ()[u] = qs[c][u % 2];
+    copy.system().realize(s, SimTK::Stage::Position);
+    copy.matter().calcStationJacobian(s, li.mobod, li.X_BL * p_L, J);
+    reducedTaskJacobian(J, map, P, Ja);
+    cols.middleCols(c * map.na(), map.na()) = Ja;
+    for (int a = 0; a < map.na(); ++a) moves[a] = moves[a] || Ja.col(a).norm() > 0;
+  }
+  int n = 0;
+  for (bool m : moves) n += m ? 1 : 0;
+  if (n == 0) throw std::invalid_argument("fingertipTask: no actuated DOF moves link '" + tip_link + "'");
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(cols, Eigen::ComputeFullU);
+  const Eigen::Vector3d sv = svd.singularValues();
+  int r = 0;
+  for (int i = 0; i < 3; ++i) r += sv[i] > 1e-9 * sv[0] ? 1 : 0;
+  StationTask t;
+  t.link = tip_link;
+  t.p_L = p_L;
+  if (r == 3 && n >= 3) {
+    t.axes_W = {SimTK::UnitVec3(1, 0, 0), SimTK::UnitVec3(0, 1, 0), SimTK::UnitVec3(0, 0, 1)};
+  } else if (r == 2) {
+    const Eigen::Vector3d normal = svd.matrixU().col(2);
+    for (int i = 0; i < 3; ++i)
+      if (std::abs(std::abs(normal[i]) - 1) < 1e-9) {  // plane normal along World axis i: use the other two
+        for (int c = 0; c < 3; ++c)
+          if (c != i) t.axes_W.push_back(SimTK::UnitVec3(SimTK::CoordinateAxis(c)));
+      }
+    if (t.axes_W.empty())
+      for (int c = 0; c < 2; ++c)
+        t.axes_W.push_back(SimTK::UnitVec3(svd.matrixU()(0, c), svd.matrixU()(1, c), svd.matrixU()(2, c)));
+  } else if (r == 1) {
+    t.axes_W.push_back(SimTK::UnitVec3(svd.matrixU()(0, 0), svd.matrixU()(1, 0), svd.matrixU()(2, 0)));
+  } else {
+    throw std::invalid_argument("fingertipTask: link '" + tip_link + "' moves in 3-D with only " + std::to_string(n) +
+                                " actuated DOFs: give the task axes explicitly");
+  }
+  return t;
+}
+
+TaskSpaceComputedTorque::TaskSpaceComputedTorque(const HandModel& plant, const StationTask& task,
+                                                 std::shared_ptr<const CartesianReference> reference,
+                                                 const TaskSpaceGains& gains, const ControllerOptions& options)
+    : HandController(plant, options),
+      task_(task),
+      reference_(std::move(reference)),
+      gains_(gains),
+      ws_(controllerModel().dynamicsModel(), controllerModel().actuation()) {
+  const std::string what = "TaskSpaceComputedTorque on '" + task.link + "'";
+  if (!reference_) throw std::invalid_argument(what + ": no reference");
+  requireGain(gains.kp_per_s2, what, "Kp");
+  requireGain(gains.kd_per_s, what, "Kd");
+  requireGain(gains.null_damping_Nms, what, "null-space damping");
+  P_ = axesMatrix(task_);
+  const LinkInfo& li = controllerModel().copy().link(task.link);
+  mobod_ = li.mobod;
+  p_B_ = li.X_BL * task.p_L;
+  const int na = numActuated(), k = static_cast<int>(P_.rows());
+  b_a_.resize(na);
+  Ja_.resize(k, na);
+  Ma_.resize(na, na);
+  MinvJt_.resize(na, k);
+  Lambda_.resize(k, k);
+  Jbar_.resize(na, k);
+  Nt_.resize(na, na);
+  b_.resize(na);
+  qdot_.resize(na);
+  F_.resize(k);
+  tau_.resize(na);
+  xstar_.resize(k);
+}
+
+void TaskSpaceComputedTorque::computeCommand(const SimTK::State& plant_state, ControlSample& out) const {
+  const ControllerModel& cm = controllerModel();
+  const SimTK::State& s = cm.sync(plant_state);
+  const HandModel& m = cm.dynamicsModel();
+  const int na = numActuated();
+  readActuated(s, out);
+  if (out.p_des_W.size() != 1) {
+    out.p_des_W.assign(1, SimTK::Vec3(0));
+    out.p_W.assign(1, SimTK::Vec3(0));
+  }
+  SimTK::Vec3 v_des, a_des, v_W;
+  reference_->evaluate(s.getTime(), out.p_des_W[0], v_des, a_des);
+  stationKinematics(m.matter(), s, mobod_, p_B_, out.p_W[0], v_W);
+  // J (3 x nu), J̇u, M_a = Sᵀ M S, b_a = Sᵀ (C + G)
+  m.matter().calcStationJacobian(s, mobod_, p_B_, J_);
+  const SimTK::Vec3 Jdotu = m.matter().calcBiasForStationJacobian(s, mobod_, p_B_);
+  reducedTaskJacobian(J_, cm.actuation(), P_, Ja_);
+  ws_.reducedMassMatrix(s, M_a_);
+  ws_.biasTorque(s, b_a_);
+  for (int i = 0; i < na; ++i) {
+    b_[i] = b_a_[i];
+    qdot_[i] = out.qdot[i];
+    for (int j = 0; j < na; ++j) Ma_(i, j) = M_a_(i, j);
+  }
+  // Λ = (J M⁻¹ Jᵀ)⁻¹, J̄ = M⁻¹ Jᵀ Λ
+  const Eigen::LLT<Eigen::MatrixXd> Mllt(Ma_);
+  MinvJt_ = Mllt.solve(Ja_.transpose());
+  Lambda_ = (Ja_ * MinvJt_).inverse();
+  Jbar_.noalias() = MinvJt_ * Lambda_;
+  // x* = P (ẍd + Kd ė + Kp e)
+  const SimTK::Vec3 acc_star =
+      a_des + gains_.kd_per_s * (v_des - v_W) + gains_.kp_per_s2 * (out.p_des_W[0] - out.p_W[0]);
+  const Eigen::Vector3d acc_star_e(acc_star[0], acc_star[1], acc_star[2]), Jdotu_e(Jdotu[0], Jdotu[1], Jdotu[2]);
+  xstar_.noalias() = P_ * (acc_star_e - Jdotu_e);
+  // F = Λ (x* - P J̇u) + J̄ᵀ b_a  (= Λ x* + μ + p)
+  F_.noalias() = Lambda_ * xstar_;
+  F_.noalias() += Jbar_.transpose() * b_;
+  // τ = Jᵀ F + (I - Jᵀ J̄ᵀ)(b_a - c q̇)
+  Nt_.setIdentity();
+  Nt_.noalias() -= Ja_.transpose() * Jbar_.transpose();
+  tau_.noalias() = Ja_.transpose() * F_;
+  tau_.noalias() += Nt_ * (b_ - gains_.null_damping_Nms * qdot_);
+  ensureSize(out.tau_cmd, na);
+  for (int a = 0; a < na; ++a) out.tau_cmd[a] = tau_[a];
+}
+
+JacobianTransposePd::JacobianTransposePd(const HandModel& plant, const StationTask& task,
+                                         std::shared_ptr<const CartesianReference> reference,
+                                         const JacobianTransposeGains& gains, const ControllerOptions& options)
+    : HandController(plant, options), task_(task), reference_(std::move(reference)), gains_(gains) {
+  const std::string what = "JacobianTransposePd on '" + task.link + "'";
+  if (!reference_) throw std::invalid_argument(what + ": no reference");
+  requireGain(gains.stiffness_N_per_m, what, "stiffness");
+  requireGain(gains.damping_Ns_per_m, what, "damping");
+  requireGain(gains.joint_damping_Nms, what, "joint damping");
+  P_ = axesMatrix(task_);
+  const LinkInfo& li = controllerModel().copy().link(task.link);
+  mobod_ = li.mobod;
+  p_B_ = li.X_BL * task.p_L;
+}
+
+void JacobianTransposePd::computeCommand(const SimTK::State& plant_state, ControlSample& out) const {
+  const ControllerModel& cm = controllerModel();
+  const SimTK::State& s = cm.sync(plant_state);
+  const HandModel& m = cm.dynamicsModel();
+  const int na = numActuated();
+  readActuated(s, out);
+  if (out.p_des_W.size() != 1) {
+    out.p_des_W.assign(1, SimTK::Vec3(0));
+    out.p_W.assign(1, SimTK::Vec3(0));
+  }
+  SimTK::Vec3 v_des, a_des, v_W;
+  reference_->evaluate(s.getTime(), out.p_des_W[0], v_des, a_des);
+  stationKinematics(m.matter(), s, mobod_, p_B_, out.p_W[0], v_W);
+  m.matter().calcStationJacobian(s, mobod_, p_B_, J_);
+  Eigen::MatrixXd Ja;
+  reducedTaskJacobian(J_, cm.actuation(), P_, Ja);
+  // F = P (K_x e + B_x ė);  τ = J_aᵀ F - c q̇_a
+  const SimTK::Vec3 F_W =
+      gains_.stiffness_N_per_m * (out.p_des_W[0] - out.p_W[0]) + gains_.damping_Ns_per_m * (v_des - v_W);
+  const Eigen::VectorXd F = P_ * Eigen::Vector3d(F_W[0], F_W[1], F_W[2]);
+  const Eigen::VectorXd tau = Ja.transpose() * F;
+  ensureSize(out.tau_cmd, na);
+  for (int a = 0; a < na; ++a) out.tau_cmd[a] = tau[a] - gains_.joint_damping_Nms * out.qdot[a];
+}
+
+TaskSpaceComputedTorque& addTaskSpaceComputedTorque(HandModel& plant, const StationTask& task,
+                                                    std::shared_ptr<const CartesianReference> reference,
+                                                    const TaskSpaceGains& gains, const ControllerOptions& options) {
+  return addController(plant, new TaskSpaceComputedTorque(plant, task, std::move(reference), gains, options));
+}
+
+JacobianTransposePd& addJacobianTransposePd(HandModel& plant, const StationTask& task,
+                                            std::shared_ptr<const CartesianReference> reference,
+                                            const JacobianTransposeGains& gains, const ControllerOptions& options) {
+  return addController(plant, new JacobianTransposePd(plant, task, std::move(reference), gains, options));
+}
+
+}  // namespace handsim

@@ -1,0 +1,118 @@
+// Task-space control of a fingertip station (reference README §1: ẋ = J q̇,
+// ẍ = J q̈ + J̇ q̇, τ = Jᵀ F), on the actuated coordinates q_a of any HandModel
+// (J_a = P J S: Simbody's station Jacobian J (3 x nu), the coupling S, and P,
+// the k task axes as rows):
+//
+// Task-space computed torque (operational-space formulation, as Simbody's
+// TaskSpaceControl-UR10 example):
+//   Λ = (J_a M_a⁻¹ J_aᵀ)⁻¹,  J̄ = M_a⁻¹ J_aᵀ Λ,  M_a = Sᵀ M S,  b_a = Sᵀ (C + G)
+//   F = Λ (ẍ_d + Kd ė + Kp e) + μ + p,   μ + p = J̄ᵀ b_a - Λ P J̇u
+//   τ = J_aᵀ F + (I - J_aᵀ J̄ᵀ)(b_a - c q̇_a)
+// With an exact model the task error obeys ë + Kd ė + Kp e = 0; the null-space
+// term compensates bias forces and damps (gain c) the motions the task leaves
+// free (a redundant finger, and every DOF of the other fingers).
+//
+// Jacobian-transpose PD (model-free, for comparison):
+//   τ = J_aᵀ P (K_x e + B_x ė) - c q̇_a          (no M, C, G)
+//
+// Task dimensions (fingertipTask). Let n be the number of actuated DOFs that
+// move the station and r the dimension of the span of their station-Jacobian
+// columns over a few configurations. r = 2 (a planar chain, e.g. the planar
+// finger in the x-z plane): k = 2, the plane's axes (World axes when the plane
+// normal is one). r = 3 and n >= 3: k = 3, the World axes. r = 3 with n < 3
+// (a coupled or 2-DOF spatial finger, whose tip moves on a curved surface):
+// no constant task axes exist, give them explicitly (StationTask::axes_W).
+// k < n leaves n - k null-space DOFs, damped by c.
+#pragma once
+#include <Eigen/Dense>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "control/computed_torque.h"
+#include "control/hand_controller.h"
+#include "control/reference_trajectory.h"
+#include "model/hand_model.h"
+
+namespace handsim {
+
+/// A station on a link controlled along k orthonormal World directions.
+struct StationTask {
+  std::string link;                       ///< e.g. "tip", "f1_tip"
+  SimTK::Vec3 p_L{0};                     ///< station in the link frame (m)
+  std::vector<SimTK::UnitVec3> axes_W;    ///< task directions (World); empty: picked by fingertipTask's rule
+};
+
+/// The task of a fingertip station with its axes picked by the rule above
+/// (evaluated at the default state). Throws std::invalid_argument naming the
+/// link when no actuated DOF moves it, or when the rule cannot pick axes.
+StationTask fingertipTask(const HandModel& model, const std::string& tip_link, const SimTK::Vec3& p_L = SimTK::Vec3(0));
+
+struct TaskSpaceGains {
+  double kp_per_s2 = 0;            ///< Kp (1/s²), all task axes
+  double kd_per_s = 0;             ///< Kd (1/s)
+  double null_damping_Nms = 0;     ///< c, null-space joint damping (N m s/rad)
+};
+
+class TaskSpaceComputedTorque : public HandController {
+ public:
+  /// Throws std::invalid_argument on: unknown link, axes not orthonormal or
+  /// more than 3, negative / non-finite gains (named), no reference.
+  TaskSpaceComputedTorque(const HandModel& plant, const StationTask& task,
+                          std::shared_ptr<const CartesianReference> reference, const TaskSpaceGains& gains,
+                          const ControllerOptions& options = {});
+  const StationTask& task() const { return task_; }
+
+ protected:
+  void computeCommand(const SimTK::State& plant_state, ControlSample& out) const override;
+
+ private:
+  StationTask task_;
+  std::shared_ptr<const CartesianReference> reference_;
+  TaskSpaceGains gains_;
+  SimTK::MobilizedBodyIndex mobod_;
+  SimTK::Vec3 p_B_;                       // station in the body frame
+  Eigen::MatrixXd P_;                     // k x 3
+  mutable InverseDynamicsWorkspace ws_;
+  mutable SimTK::Matrix J_, M_a_;
+  mutable SimTK::Vector b_a_;
+  mutable Eigen::MatrixXd Ja_, Ma_, MinvJt_, Lambda_, Jbar_, Nt_;
+  mutable Eigen::VectorXd b_, qdot_, F_, tau_, xstar_;
+};
+
+struct JacobianTransposeGains {
+  double stiffness_N_per_m = 0;     ///< K_x
+  double damping_Ns_per_m = 0;      ///< B_x
+  double joint_damping_Nms = 0;     ///< c
+};
+
+class JacobianTransposePd : public HandController {
+ public:
+  /// Same checks as TaskSpaceComputedTorque.
+  JacobianTransposePd(const HandModel& plant, const StationTask& task,
+                      std::shared_ptr<const CartesianReference> reference, const JacobianTransposeGains& gains,
+                      const ControllerOptions& options = {});
+  const StationTask& task() const { return task_; }
+
+ protected:
+  void computeCommand(const SimTK::State& plant_state, ControlSample& out) const override;
+
+ private:
+  StationTask task_;
+  std::shared_ptr<const CartesianReference> reference_;
+  JacobianTransposeGains gains_;
+  SimTK::MobilizedBodyIndex mobod_;
+  SimTK::Vec3 p_B_;
+  Eigen::MatrixXd P_;
+  mutable SimTK::Matrix J_;
+};
+
+/// Build, add to plant.forces() (before plant.finalize()) and return for logging.
+TaskSpaceComputedTorque& addTaskSpaceComputedTorque(HandModel& plant, const StationTask& task,
+                                                    std::shared_ptr<const CartesianReference> reference,
+                                                    const TaskSpaceGains& gains, const ControllerOptions& options = {});
+JacobianTransposePd& addJacobianTransposePd(HandModel& plant, const StationTask& task,
+                                            std::shared_ptr<const CartesianReference> reference,
+                                            const JacobianTransposeGains& gains, const ControllerOptions& options = {});
+
+}  // namespace handsim

@@ -1,0 +1,216 @@
+// Task-space control of a fingertip station:
+//  - task-axis rule (planar finger: x-z plane; uncoupled Barrett finger: 3-D;
+//    coupled Barrett finger: must be given);
+//  - task-space CT, exact model: the in-plane tip error follows the closed form
+//    of ë + Kd ė + Kp e = 0, and a straight-line path is tracked within 1e-5 m
+//    after the transient; a redundant finger (null-space damping) too;
+//  - Jacobian-transpose PD settles where J_aᵀ K_x e = G(q) (closed-form planar
+//    Jacobian and gravity as the oracle).
+#include "control/task_space_control.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <functional>
+
+#include "model/planar_dynamics.h"
+#include "model/planar_kinematics.h"
+#include "model/urdf_loader.h"
+
+using namespace handsim;
+
+namespace {
+
+constexpr double kIntegratorAccuracy = 1e-10;
+constexpr double kConstraintTol = 1e-12;
+constexpr double kSample_s = 1e-3;
+constexpr double kPathTol_m = 1e-5;            // issue 3: straight-line tracking after the transient
+constexpr double kTaskClosedFormTol_m = 1e-8;  // closed form vs simulation (integrator accuracy 1e-10)
+
+std::string hand(const std::string& f) { return std::string(HANDSIM_SOURCE_DIR) + "/model/hands/" + f; }
+
+void simulate(HandModel& model, SimTK::State& state, double t_end, const std::function<void(const SimTK::State&)>& f) {
+  SimTK::RungeKuttaMersonIntegrator integ(model.system());
+  integ.setAccuracy(kIntegratorAccuracy);
+  integ.setConstraintTolerance(kConstraintTol);
+  integ.initialize(state);
+  model.system().realize(integ.getState(), SimTK::Stage::Velocity);
+  f(integ.getState());
+  const int n = static_cast<int>(std::lround(t_end / kSample_s));
+  for (int k = 1; k <= n; ++k) {
+    integ.stepTo(k * kSample_s);
+    model.system().realize(integ.getState(), SimTK::Stage::Velocity);
+    f(integ.getState());
+  }
+  state = integ.getState();
+}
+
+std::string sci(double x) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", x);
+  return buf;
+}
+
+SimTK::Vector vec(std::initializer_list<double> v) {
+  SimTK::Vector out(static_cast<int>(v.size()));
+  int i = 0;
+  for (double x : v) out[i++] = x;
+  return out;
+}
+
+// Critically damped closed form: e(t) = (e0 + (ė0 + ωn e0) t) e^(-ωn t).
+SimTK::Vec3 criticallyDamped(double wn, const SimTK::Vec3& e0, const SimTK::Vec3& ed0, double t) {
+  return std::exp(-wn * t) * (e0 + (ed0 + wn * e0) * t);
+}
+
+// Forward kinematics on a separate (finalized) copy of the plant.
+SimTK::Vec3 tipAt(const HandModel& plant, const SimTK::Vector& qa, const std::string& link) {
+  HandModel model(plant.description(), plant.options());
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setActuatedQ(model, s, qa);
+  model.system().realize(s, SimTK::Stage::Position);
+  return stationLocationInWorld(model, s, link, SimTK::Vec3(0));
+}
+
+}  // namespace
+
+TEST(TaskSpaceControl, TaskAxesRule) {
+  HandModel planar(loadUrdfFile(hand("planar_finger.urdf")));
+  const StationTask t = fingertipTask(planar, "tip");
+  ASSERT_EQ(t.axes_W.size(), 2u);  // the x-z plane of World
+  EXPECT_EQ(t.axes_W[0], SimTK::UnitVec3(1, 0, 0));
+  EXPECT_EQ(t.axes_W[1], SimTK::UnitVec3(0, 0, 1));
+
+  ModelOptions unc;
+  unc.enforce_mimic = false;
+  HandModel barrett_unc(loadUrdfFile(hand("barrett_bh8.urdf")), unc);
+  EXPECT_EQ(fingertipTask(barrett_unc, "f1_tip").axes_W.size(), 3u);   // spread, j2, j3
+  EXPECT_EQ(fingertipTask(barrett_unc, "f3_tip").axes_W.size(), 2u);   // F3: planar j2, j3
+
+  HandModel barrett(loadUrdfFile(hand("barrett_bh8.urdf")));
+  try {
+    fingertipTask(barrett, "f1_tip");  // spread + coupled flexion: 2 DOFs, tip moves on a surface
+    FAIL();
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("'f1_tip'"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TaskSpaceControl, PlanarStraightLineTrackedAndErrorFollowsClosedForm) {
+  HandModel model(loadUrdfFile(hand("planar_finger.urdf")));
+  const SimTK::Vec3 p0 = tipAt(model, vec({0.3, 0.9}), "tip");
+  const SimTK::Vec3 pf = tipAt(model, vec({0.9, 0.6}), "tip");
+  const double t0 = 0.2, D = 1.0, wn = 30;
+  auto ref = makeCartesianMinimumJerk(p0, pf, t0, D);
+  const StationTask task = fingertipTask(model, "tip");
+  TaskSpaceComputedTorque& c = addTaskSpaceComputedTorque(model, task, ref, {wn * wn, 2 * wn, 0.0});
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setActuatedQ(model, s, vec({0.25, 0.95}));  // initial tip error ~3 mm
+  model.system().realize(s, SimTK::Stage::Velocity);
+  const ControlSample first = c.sample(s);
+  const SimTK::Vec3 e0 = first.p_des_W[0] - first.p_W[0];
+  const double t_transient = 0.6;  // e^(-30·0.6)(1 + 18) |e0| ≈ 3e-7 |e0|
+  double worst_path = 0, worst_cf = 0;
+  simulate(model, s, 2.0, [&](const SimTK::State& st) {
+    const ControlSample cs = c.sample(st);
+    SimTK::Vec3 e = cs.p_des_W[0] - cs.p_W[0];
+    e[1] = 0;  // the task is the x-z plane; y_W of the tip is 0 by construction
+    worst_cf = std::max(worst_cf, (e - criticallyDamped(wn, SimTK::Vec3(e0[0], 0, e0[2]), SimTK::Vec3(0), st.getTime())).norm());
+    if (st.getTime() >= t_transient) worst_path = std::max(worst_path, e.norm());
+  });
+  EXPECT_LE(worst_path, kPathTol_m);
+  EXPECT_LE(worst_cf, kTaskClosedFormTol_m);
+  RecordProperty("max_path_error_m", sci(worst_path));
+  RecordProperty("max_closed_form_deviation_m", sci(worst_cf));
+}
+
+// Redundant: F1 of the uncoupled Barrett model (3 DOFs) on a 2-D task (x_W,
+// z_W), with the other 5 DOFs in the null space. The dynamically consistent
+// null-space torque must not disturb the task: closed form still holds.
+// Joint stops are off: they are forces the controller does not model, and the
+// null-space DOFs drift.
+TEST(TaskSpaceControl, RedundantFingerNullSpaceDoesNotDisturbTask) {
+  ModelOptions opt;
+  opt.enforce_mimic = false;
+  opt.joint_limit_stops = false;
+  HandModel model(loadUrdfFile(hand("barrett_bh8.urdf")), opt);
+  const SimTK::Vector q_start = vec({0.3, 0.5, 0.4, 0.3, 0.5, 0.4, 0.6, 0.3});
+  SimTK::Vector q_goal = q_start;
+  q_goal[1] = 0.8;
+  const SimTK::Vec3 p0 = tipAt(model, q_start, "f1_tip"), pf = tipAt(model, q_goal, "f1_tip");
+  const double wn = 25;
+  StationTask task{"f1_tip", SimTK::Vec3(0), {SimTK::UnitVec3(1, 0, 0), SimTK::UnitVec3(0, 0, 1)}};
+  auto ref = makeCartesianMinimumJerk(p0, pf, 0.0, 0.8);
+  TaskSpaceComputedTorque& c = addTaskSpaceComputedTorque(model, task, ref, {wn * wn, 2 * wn, 0.05});
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setActuatedQ(model, s, q_start);
+  double worst_cf = 0, null_motion = 0;
+  simulate(model, s, 1.0, [&](const SimTK::State& st) {
+    const ControlSample cs = c.sample(st);
+    null_motion = std::max(null_motion, std::abs(cs.q[0] - q_start[0]) + std::abs(cs.q[2] - q_start[2]));
+    SimTK::Vec3 e = cs.p_des_W[0] - cs.p_W[0];
+    e[1] = 0;
+    worst_cf = std::max(worst_cf, e.norm());  // e0 = 0, ė0 = 0: the closed form is e ≡ 0
+  });
+  EXPECT_LE(worst_cf, kTaskClosedFormTol_m);
+  RecordProperty("max_task_error_m", sci(worst_cf));
+  RecordProperty("null_space_motion_rad", sci(null_motion));
+}
+
+// Model-free JT PD under gravity settles at J_aᵀ K_x e = G(q) (q̇ = 0): checked
+// with the closed-form planar Jacobian and gravity (reference §1).
+TEST(TaskSpaceControl, JacobianTransposePdSettlesAtGravityBalance) {
+  HandModel model(loadUrdfFile(hand("planar_finger.urdf")));
+  const SimTK::Vec3 target = tipAt(model, vec({0.6, 0.8}), "tip");
+  const double K = 300, B = 4, c = 0.002;
+  JacobianTransposePd& pd =
+      addJacobianTransposePd(model, fingertipTask(model, "tip"), makeCartesianStep(target, target, 0.0), {K, B, c});
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setActuatedQ(model, s, vec({0.5, 0.9}));
+  simulate(model, s, 4.0, [](const SimTK::State&) {});
+  model.system().realize(s, SimTK::Stage::Velocity);
+  const ControlSample cs = pd.sample(s);
+  PlanarFingerInertia p;
+  p.m1_kg = 0.062139;
+  p.m2_kg = 0.041377;
+  p.lc1_m = p.lc2_m = 0.025;
+  p.I1_kgm2 = 1.2945625e-05;
+  p.I2_kgm2 = 8.6202083e-06;
+  const Eigen::Vector2d q(cs.q[0], cs.q[1]);
+  const Eigen::Matrix2d J = planarJacobian(PlanarFingerGeometry{}, q);
+  const Eigen::Vector2d e(cs.p_des_W[0][0] - cs.p_W[0][0], cs.p_des_W[0][2] - cs.p_W[0][2]);
+  const Eigen::Vector2d residual = J.transpose() * (K * e) - planarGravity(p, q);
+  constexpr double kSettledSpeed_rad_per_s = 1e-6;
+  constexpr double kBalanceTol_Nm = 1e-7;  // the damping torques left at that speed are < 1e-8 N m
+  EXPECT_LE(std::abs(cs.qdot[0]) + std::abs(cs.qdot[1]), kSettledSpeed_rad_per_s);
+  EXPECT_LE(residual.norm(), kBalanceTol_Nm);
+  EXPECT_GT(e.norm(), 1e-4);  // model-free: a visible gravity droop remains
+  RecordProperty("balance_residual_Nm", sci(residual.norm()));
+  RecordProperty("droop_m", sci(e.norm()));
+}
+
+TEST(TaskSpaceControl, BadGainsAndAxesAreNamed) {
+  HandModel model(loadUrdfFile(hand("planar_finger.urdf")));
+  auto ref = makeCartesianStep(SimTK::Vec3(0.05, 0, 0.05), SimTK::Vec3(0.05, 0, 0.05), 0);
+  const StationTask task = fingertipTask(model, "tip");
+  auto expectNamed = [](auto&& make, const std::string& word) {
+    try {
+      make();
+      FAIL() << "no throw";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'tip'"), std::string::npos) << e.what();
+    }
+  };
+  expectNamed([&] { TaskSpaceComputedTorque c(model, task, ref, {-1, 10, 0}); }, "Kp");
+  expectNamed([&] { TaskSpaceComputedTorque c(model, task, ref, {100, NAN, 0}); }, "Kd");
+  expectNamed([&] { JacobianTransposePd c(model, task, ref, {100, 1, -1}); }, "joint damping");
+  StationTask skew = task;
+  skew.axes_W = {SimTK::UnitVec3(1, 0, 0), SimTK::UnitVec3(1, 0, 1)};
+  expectNamed([&] { TaskSpaceComputedTorque c(model, skew, ref, {100, 20, 0}); }, "orthonormal");
+}
