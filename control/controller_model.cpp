@@ -68,6 +68,7 @@ ControllerModel::ControllerModel(const HandModel& plant, const ModelMismatch& mi
                                 " has a different number of joints");
   map_.act_of_u.assign(state_.getNU(), -1);
   map_.mult_of_u.assign(state_.getNU(), 0.0);
+  map_.offset_of_u.assign(state_.getNU(), 0.0);
   for (int ji : plant.actuatedJoints()) {
     map_.names.push_back(pj[ji].name);
     map_.u_of_act.push_back(cj[ji].q_index);
@@ -81,6 +82,7 @@ ControllerModel::ControllerModel(const HandModel& plant, const ModelMismatch& mi
     } else if (pj[ji].coupled) {
       map_.act_of_u[u] = pj[pj[ji].leader].actuated_index;
       map_.mult_of_u[u] = pj[ji].multiplier;
+      map_.offset_of_u[u] = pj[ji].offset;
     }
   }
 }

@@ -47,6 +47,7 @@ struct ActuationMap {
   std::vector<int> u_of_act;        ///< u index of each actuated DOF (its leader coordinate)
   std::vector<int> act_of_u;        ///< actuated DOF driving each u, -1 if none
   std::vector<double> mult_of_u;    ///< S(u, act_of_u[u])
+  std::vector<double> offset_of_u;  ///< c(u): q = S q_a + c (mimic offsets)
   int na() const { return static_cast<int>(names.size()); }
   int nu() const { return static_cast<int>(act_of_u.size()); }
   /// y = S x (na -> nu);  x = Sᵀ y (nu -> na). No allocation.
