@@ -4,6 +4,9 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "tests/test_util.h"
 
 using namespace handsim;
@@ -257,4 +260,40 @@ TEST(Telemanipulation, FrameColumnsAndDegrees) {
   const HumanHandFrame f = humanFrameFromDegrees(v);
   EXPECT_NEAR(f.finger(HumanFinger::Index).proximal_rad, 5 * kDeg, 1e-15);
   EXPECT_NEAR(f.finger(HumanFinger::Ring).abduction_rad, 15 * kDeg, 1e-15);
+}
+
+TEST(Telemanipulation, ExampleRecordingMapsCleanly) {
+  // experiments/data/human_grasp_example.csv (synthesised): header matches humanFrameColumns(),
+  // every frame is within the human ranges and maps to finite targets on the path
+  std::ifstream in(std::string(HANDSIM_SOURCE_DIR) + "/experiments/data/human_grasp_example.csv");
+  ASSERT_TRUE(in.good());
+  const Telemanipulation t = makeTelemanipulation(BarrettGeometry{}, HumanHandParams{});
+  std::string line;
+  bool header = false;
+  int frames = 0;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 17u) << line;
+    if (!header) {
+      std::vector<std::string> expect = {"time_s"};
+      for (const auto& c : humanFrameColumns()) expect.push_back(c);
+      EXPECT_EQ(cells, expect);
+      header = true;
+      continue;
+    }
+    std::array<double, 16> v{};
+    for (int i = 0; i < 16; ++i) v[i] = std::stod(cells[i + 1]);
+    const TeleopMapping m = mapHumanFrame(t, humanFrameFromDegrees(v));
+    for (BarrettFinger f : kFingers) {
+      EXPECT_FALSE(m.finger(f).human_out_of_range);
+      EXPECT_FALSE(m.finger(f).ik_mismatch);
+      EXPECT_TRUE(m.finger(f).p_HTarget_m.allFinite());
+    }
+    EXPECT_FALSE(m.spread_clamped);
+    ++frames;
+  }
+  EXPECT_GT(frames, 100);
 }
