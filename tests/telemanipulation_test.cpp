@@ -20,7 +20,8 @@ constexpr double kCircleBound_m = 1.0 * kMm;   // seed 004 sec. III-C: "error le
 // "Ends" of the path: the first and last 10° of proximal travel (θF2 in [0, 10°) and (130°, 140°]),
 // i.e. 1/14 of the joint range at each extreme. A least-squares circle spreads its error evenly
 // over the interior and leaves the largest residuals at the two extremes, where the path's
-// curvature departs most from the fit (seed: "except for the two extreme positions").
+// curvature departs most from the fit (seed: "except for the two extreme positions"). Measured
+// for BH8-262: the error first exceeds 1 mm below θF2 = 6.6° and above 132.3° (2.06 mm at 140°).
 constexpr double kEnd_rad = 10 * kDeg;
 constexpr double kDenseStep_rad = 0.005 * kDeg;  // brute-force nearest-point oracle
 constexpr double kNearestTol_m = 1e-12;
