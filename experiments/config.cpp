@@ -183,7 +183,8 @@ HandConfig parseHand(const Reader& r, const YAML::Node& n) {
 ControllerConfig parseController(const Reader& r, const YAML::Node& n) {
   const std::string p = "controller";
   r.checkKeys(n, p, {"kind", "omega_n_rad_per_s", "zeta", "kp", "kd", "reference", "time_constant_s", "move_time_s",
-                     "targets_deg", "target_mm", "effort_limit", "effort_limit_Nm", "mismatch"});
+                     "targets_deg", "target_mm", "effort_limit", "effort_limit_Nm", "mismatch",
+                     "null_space_damping_Nms"});
   ControllerConfig c;
   c.kind = r.choice(n, p, "kind", c.kind, {"joint_ct", "ik_cartesian", "task_space", "jacobian_transpose", "none"});
   if (n["omega_n_rad_per_s"]) c.omega_n_rad_per_s = r.positive(n, p, "omega_n_rad_per_s", 1);
@@ -203,6 +204,7 @@ ControllerConfig parseController(const Reader& r, const YAML::Node& n) {
     if (!t["xyz"]) r.fail(t, p + ".target_mm.xyz", "required: [x, y, z] in mm, World frame");
     c.target_xyz_m = r.vec3(t, p + ".target_mm", "xyz", {0, 0, 0}, kMm);
   }
+  c.null_space_damping_Nms = r.nonNegative(n, p, "null_space_damping_Nms", 0);
   c.effort_limit = r.choice(n, p, "effort_limit", c.effort_limit, {"none", "urdf", "values"});
   c.effort_limit_Nm = r.perJoint(n, p, "effort_limit_Nm");
   if (c.effort_limit == "values" && c.effort_limit_Nm.empty())
@@ -459,6 +461,7 @@ std::string configToJson(const Config& c) {
   kj["move_time_s"] = k.move_time_s;
   kj["targets_rad"] = k.targets_rad;
   if (k.target_xyz_m) kj["target"] = {{"link", k.target_link}, {"xyz_m", *k.target_xyz_m}};
+  kj["null_space_damping_Nms"] = k.null_space_damping_Nms;
   kj["effort_limit"] = k.effort_limit;
   if (k.effort_limit == "values") kj["effort_limit_Nm"] = perJointJson(k.effort_limit_Nm);
   kj["mismatch"] = {{"mass_scale", k.mass_scale}, {"length_scale", k.length_scale}};

@@ -53,6 +53,7 @@ struct ControllerConfig {
   std::optional<Vec3d> target_xyz_m;        ///< config: target_mm.xyz, in World
   std::string effort_limit = "none";        ///< none | urdf | values
   PerJoint effort_limit_Nm;
+  double null_space_damping_Nms = 0;        ///< task_space: null-space damping; jacobian_transpose: joint damping
   double mass_scale = 1.0;          ///< model mismatch: controller's masses × this
   double length_scale = 1.0;        ///< model mismatch: controller's joint offsets × this
 };

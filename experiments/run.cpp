@@ -11,6 +11,8 @@
 #include "contact/contact_force.h"
 #include "contact/integrators.h"
 #include "control/computed_torque.h"
+#include "control/finger_ik.h"
+#include "control/task_space_control.h"
 #include "experiments/atomic_file.h"
 #include "experiments/csv_writer.h"
 #include "model/model_error.h"
@@ -65,6 +67,7 @@ struct Experiment {
   std::vector<std::string> actuated;      // actuated joint names
   std::vector<int> moving;                // joint indices with a mobilizer
   std::vector<std::string> tips;          // fingertip links (names ending in "tip")
+  std::string cartesian_tip;              // Cartesian controllers: the controlled fingertip link
   SimTK::Vector q0, qf;                   // actuated initial / final target
   SimTK::State state;
 };
@@ -100,6 +103,67 @@ ContactObjectSpec objectSpec(const ObjectConfig& o) {
   s.radius_m = o.radius_m;
   s.cylinder_half_length_m = o.length_m / 2;
   return s;
+}
+
+// The fingertip path of a Cartesian controller: from where the tip starts to the target.
+std::shared_ptr<const CartesianReference> cartesianPath(const ControllerConfig& k, const SimTK::Vec3& p0_W) {
+  const SimTK::Vec3 pf_W = vec(*k.target_xyz_m);
+  if (k.reference == "exponential") return makeCartesianExponential(p0_W, pf_W, k.time_constant_s);
+  if (k.reference == "step") return makeCartesianStep(p0_W, pf_W, 0.0);
+  return makeCartesianMinimumJerk(p0_W, pf_W, 0.0, k.move_time_s);
+}
+
+// Analytic IK for the target link: the planar finger (j1, j2) or a Barrett finger (fk_tip).
+std::shared_ptr<const FingerIk> fingerIkFor(const Config& cfg, const HandModel& model, const std::string& link) {
+  for (BarrettFinger f : {BarrettFinger::F1, BarrettFinger::F2, BarrettFinger::F3}) {
+    std::string name = barrettFingerName(f);
+    name[0] = 'f';
+    if (link == name + "_tip") return makeBarrettFingerIk(model, f);
+  }
+  try {
+    return makePlanarFingerIk(model);
+  } catch (const std::invalid_argument& e) {
+    fail(cfg, "controller.target_mm.link",
+         "no analytic IK for link '" + link + "' (planar finger 'tip' or Barrett 'f1_tip'/'f2_tip'/'f3_tip'): " + e.what());
+  }
+}
+
+HandController* addCartesianController(const Config& cfg, Experiment& ex, const ModelOptions& mo,
+                                       const JointGains& gains, const ControllerOptions& copt) {
+  const ControllerConfig& k = cfg.controller;
+  if (!k.target_xyz_m) fail(cfg, "controller.target_mm", "required for controller kind '" + k.kind + "'");
+  HandModel& model = *ex.model;
+  try {
+    model.link(k.target_link);
+  } catch (const ModelError&) {
+    fail(cfg, "controller.target_mm.link", "no link '" + k.target_link + "' in " + cfg.hand.urdf);
+  }
+  // Where the fingertip starts: the same hand, no forces, at the initial q.
+  HandModel probe(*ex.desc, mo);
+  probe.finalize();
+  SimTK::State s = probe.makeState();
+  setActuatedQ(probe, s, ex.q0);
+  probe.system().realize(s, SimTK::Stage::Position);
+  const SimTK::Vec3 p0_W = stationLocationInWorld(probe, s, k.target_link, SimTK::Vec3(0));
+  const auto path = cartesianPath(k, p0_W);
+  if (k.kind == "ik_cartesian") {
+    std::vector<CartesianIkTask> tasks{{fingerIkFor(cfg, model, k.target_link), path}};
+    return &addIkComputedTorque(model, tasks, makeJointConstant(ex.q0), cfg.duration_s, gains, copt);
+  }
+  // one gain for all task axes
+  const StationTask task = fingertipTask(model, k.target_link);
+  if (k.kind == "task_space") {
+    TaskSpaceGains g;
+    g.kp_per_s2 = gains.kp_per_s2.front();
+    g.kd_per_s = gains.kd_per_s.front();
+    g.null_damping_Nms = k.null_space_damping_Nms;
+    return &addTaskSpaceComputedTorque(model, task, path, g, copt);
+  }
+  JacobianTransposeGains g;
+  g.stiffness_N_per_m = gains.kp_per_s2.front();
+  g.damping_Ns_per_m = gains.kd_per_s.front();
+  g.joint_damping_Nms = k.null_space_damping_Nms;
+  return &addJacobianTransposePd(model, task, path, g, copt);
 }
 
 std::unique_ptr<Experiment> build(const Config& cfg) {
@@ -214,7 +278,8 @@ std::unique_ptr<Experiment> build(const Config& cfg) {
         else ref = makeJointMinimumJerk(ex->q0, ex->qf, 0.0, k.move_time_s);
         ex->controller = &addJointComputedTorque(model, ref, gains, copt);
       } else {
-        fail(cfg, "controller.kind", "'" + k.kind + "' is not available yet");
+        ex->cartesian_tip = k.target_link;
+        ex->controller = addCartesianController(cfg, *ex, mo, gains, copt);
       }
     } catch (const std::invalid_argument& e) {
       fail(cfg, "controller", e.what());
@@ -259,6 +324,9 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   }
   for (const auto& t : ex->tips)
     for (const char* ax : {"x", "y", "z"}) header.push_back(fingerOf(t) + "_tip_" + ax + "_m");
+  const bool cartesian = !ex->cartesian_tip.empty();
+  if (cartesian)
+    for (const char* ax : {"x", "y", "z"}) header.push_back(fingerOf(ex->cartesian_tip) + "_tipdes_" + ax + "_m");
   std::vector<std::string> pair_names;
   if (ex->contacts) {
     const int no = ex->contacts->numObjects();
@@ -276,6 +344,7 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   MetricsAccumulator metrics(cfg.duration_s, has_ctrl ? q0v : std::vector<double>{},
                              has_ctrl ? qfv : std::vector<double>{});
   std::vector<double> row(header.size()), err, qa, tip_err, fn;
+  SimTK::Vec3 p_des(NAN);
   auto onSample = [&](const SimTK::State& s) {
     size_t c = 0;
     row[c++] = s.getTime();
@@ -294,11 +363,16 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
         qa.push_back(cs.q[a]);
         if (cs.q_des.size() == na) err.push_back(cs.q_des[a] - cs.q[a]);
       }
+      tip_err.clear();
+      for (size_t i = 0; i < cs.p_des_W.size() && i < cs.p_W.size(); ++i) tip_err.push_back((cs.p_des_W[i] - cs.p_W[i]).norm());
+      if (cartesian) p_des = cs.p_des_W.empty() ? SimTK::Vec3(NAN) : cs.p_des_W.front();
     }
     for (const auto& t : ex->tips) {
       const SimTK::Vec3 p = stationLocationInWorld(model, s, t, SimTK::Vec3(0));
       for (int i = 0; i < 3; ++i) row[c++] = p[i];
     }
+    if (cartesian)
+      for (int i = 0; i < 3; ++i) row[c++] = p_des[i];
     fn.clear();
     if (ex->contacts) {
       for (const ContactReport& r : ex->contacts->report(s)) {

@@ -1,5 +1,6 @@
 #include "experiments/sweep_driver.h"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <atomic>
