@@ -5,14 +5,22 @@
 
 namespace handsim {
 
-JointGains gainsFromNaturalFrequency(const std::vector<double>& wn_rad_per_s, const std::vector<double>& zeta) {
-  if (wn_rad_per_s.size() != zeta.size())
+JointGains gainsFromNaturalFrequency(const std::vector<double>& wn_rad_per_s, const std::vector<double>& zeta,
+                                     const std::vector<std::string>& names) {
+  const size_t n = zeta.size();
+  if (wn_rad_per_s.size() != n || (!names.empty() && names.size() != n))
     throw std::invalid_argument("gainsFromNaturalFrequency: " + std::to_string(wn_rad_per_s.size()) +
-                                " natural frequencies but " + std::to_string(zeta.size()) + " damping ratios");
+                                " natural frequencies, " + std::to_string(n) + " damping ratios" +
+                                (names.empty() ? "" : ", " + std::to_string(names.size()) + " DOF names"));
   JointGains g;
-  for (size_t i = 0; i < zeta.size(); ++i) {
-    // Kp = ωn², Kd = 2 ζ ωn; a negative ωn or ζ gives a negative Kd, rejected by validateGains
-    g.kp_per_s2.push_back(wn_rad_per_s[i] * wn_rad_per_s[i] * (wn_rad_per_s[i] < 0 ? -1 : 1));
+  for (size_t i = 0; i < n; ++i) {
+    const std::string dof = names.empty() ? "DOF " + std::to_string(i) : "'" + names[i] + "'";
+    for (auto [val, what] : {std::pair<double, const char*>{wn_rad_per_s[i], "natural frequency"}, {zeta[i], "damping ratio"}})
+      if (!std::isfinite(val) || val < 0)
+        throw std::invalid_argument(std::string("gainsFromNaturalFrequency: ") + what + " for " + dof +
+                                    " must be finite and >= 0, got " + std::to_string(val));
+    // Kp = ωn², Kd = 2 ζ ωn
+    g.kp_per_s2.push_back(wn_rad_per_s[i] * wn_rad_per_s[i]);
     g.kd_per_s.push_back(2 * zeta[i] * wn_rad_per_s[i]);
   }
   return g;

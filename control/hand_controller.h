@@ -25,9 +25,11 @@ struct JointGains {
   std::vector<double> kd_per_s;   ///< Kd, 1/s
 };
 
-/// Kp = ωn², Kd = 2 ζ ωn per DOF (critically damped at ζ = 1). Values are
-/// checked by validateGains when a controller is built.
-JointGains gainsFromNaturalFrequency(const std::vector<double>& wn_rad_per_s, const std::vector<double>& zeta);
+/// Kp = ωn², Kd = 2 ζ ωn per DOF (critically damped at ζ = 1). Throws
+/// std::invalid_argument on different counts or an ωn or ζ that is negative
+/// or non-finite, naming the DOF (names[i] when given, else its index).
+JointGains gainsFromNaturalFrequency(const std::vector<double>& wn_rad_per_s, const std::vector<double>& zeta,
+                                     const std::vector<std::string>& names = {});
 /// The same ωn, ζ on all n DOFs.
 JointGains uniformGains(int n, double wn_rad_per_s, double zeta);
 

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <tuple>
 
 #include "control/computed_torque.h"
 #include "model/urdf_loader.h"
@@ -49,8 +50,17 @@ TEST(HandController, BadGainsAreRejectedNamingTheJoint) {
   expectThrowNaming({{100, 100}, {NAN, 20}}, {"Kd", "'j1'"});
   expectThrowNaming({{100, 100}, {20, INFINITY}}, {"Kd", "'j2'"});
   expectThrowNaming({{100}, {20}}, {"expected 2", "j1, j2"});
-  expectThrowNaming(gainsFromNaturalFrequency({20, -5}, {1, 1}), {"'j2'"});
-  expectThrowNaming(gainsFromNaturalFrequency({20, 5}, {1, -1}), {"Kd", "'j2'"});
+  const std::vector<std::string> names{"j1", "j2"};
+  for (auto [wn, zeta, word] : {std::tuple<double, double, const char*>{-5, 1, "natural frequency"},
+                                {5, -1, "damping ratio"}, {NAN, 1, "natural frequency"}}) {
+    try {
+      gainsFromNaturalFrequency({20, wn}, {1, zeta}, names);
+      FAIL() << word;
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find(word), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("'j2'"), std::string::npos) << e.what();
+    }
+  }
   // Wrong reference size, bad torque limit.
   EXPECT_THROW(JointComputedTorque(model, makeJointConstant(vec({0})), uniformGains(2, 10, 1)), std::invalid_argument);
   ControllerOptions bad;
