@@ -24,8 +24,6 @@ struct ModelOptions {
   double limit_stiffness = 1e3;           ///< N m/rad (N/m for prismatic)
   double limit_dissipation = 1.0;         ///< s/rad, Simbody's stop dissipation coefficient
   bool joint_damping = true;              ///< URDF <dynamics damping> as linear dampers
-  /// Per-link mass scale factors (model mismatch studies); 1 if absent.
-  std::map<std::string, double> mass_scale;
 };
 
 /// What a joint became in Simbody.

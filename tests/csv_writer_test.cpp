@@ -25,8 +25,9 @@ TEST(CsvWriter, DoublesRoundTripExactly) {
 
 TEST(CsvWriter, DecimalPointIgnoresLocale) {
   // a comma-decimal locale, if installed, must not change the output
-  if (std::setlocale(LC_ALL, "de_DE.UTF-8") || std::setlocale(LC_ALL, "fr_FR.UTF-8"))
+  if (std::setlocale(LC_ALL, "de_DE.UTF-8") || std::setlocale(LC_ALL, "fr_FR.UTF-8")) {
     EXPECT_EQ(formatDouble(1.5), "1.5");
+  }
   std::setlocale(LC_ALL, "C");
   EXPECT_EQ(formatDouble(1.5), "1.5");
 }
