@@ -281,8 +281,9 @@ std::vector<YAML::Node> expandValues(const Reader& r, const YAML::Node& n, const
   if (log && !(from > 0 && to > 0)) r.fail(rg, p + "." + key, "log_range needs from > 0 and to > 0");
   for (int i = 0; i < num; ++i) {
     const double f = num == 1 ? 0.0 : static_cast<double>(i) / (num - 1);
-    // log: from·(to/from)^f ; linear: from + f (to - from)
-    const double v = log ? std::exp(std::log(from) + f * (std::log(to) - std::log(from))) : from + f * (to - from);
+    // log: 10^(log10 from + f (log10 to - log10 from)) (exact at powers of ten); linear: from + f (to - from)
+    const double v = log ? std::pow(10.0, std::log10(from) + f * (std::log10(to) - std::log10(from)))
+                         : from + f * (to - from);
     std::ostringstream os;
     os.precision(17);
     os << v;

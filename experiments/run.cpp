@@ -338,7 +338,10 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
     }
   }
 
+  // A previous run's files in out_dir must never pass for this run's results.
   fs::create_directories(out_dir);
+  for (const char* stale : {"meta.json", "trajectory.csv", "trajectory.partial.csv", "trajectory.csv.partial"})
+    fs::remove(fs::path(out_dir) / stale);
   CsvWriter csv((fs::path(out_dir) / "trajectory.csv").string(), header);
   std::vector<double> q0v(ex->q0.begin(), ex->q0.end()), qfv(ex->qf.begin(), ex->qf.end());
   MetricsAccumulator metrics(cfg.duration_s, has_ctrl ? q0v : std::vector<double>{},

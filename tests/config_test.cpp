@@ -110,7 +110,7 @@ TEST(Config, SweepExpandsValuesRangesAndLogRanges) {
   ASSERT_TRUE(cfg.sweep.present);
   ASSERT_EQ(cfg.sweep.parameters.size(), 3u);
   EXPECT_EQ(cfg.sweep.parameters[0].values.size(), 5u);
-  EXPECT_DOUBLE_EQ(cfg.sweep.parameters[0].values[2].as<double>(), 1e5);
+  EXPECT_EQ(cfg.sweep.parameters[0].values[2].Scalar(), "100000");  // exact at powers of ten
   EXPECT_DOUBLE_EQ(cfg.sweep.parameters[0].values[4].as<double>(), 1e7);
   EXPECT_DOUBLE_EQ(cfg.sweep.parameters[2].values[1].as<double>(), 1.5);
   const std::string zip = errorOf(kHand +

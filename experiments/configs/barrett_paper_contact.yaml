@@ -2,8 +2,8 @@
 # Table II-like targets of F3 (15°, 30°) runs into a fixed stiff object at x = xe
 # (eqs. 11-13: Fe = Ke (x - xe) + Be xdot while in contact, tau = ... - Jᵀ Fe).
 # What sets the peak force: the controller does not know about the wall, so the fingertip
-# hits it at about v = 0.2 m/s; the impact peak is about v sqrt(Ke m_eff) (m_eff, the
-# finger's effective mass along the wall normal, is a few hundredths of a kg). With
+# hits it at about v = 0.52 m/s; the impact peak is about v sqrt(Ke m_eff) (m_eff, the
+# finger's effective mass along the wall normal, is about 0.011 kg here). With
 # Ke = 1e7 N/m that is of the order of the paper's ~175 N ("large enough to damage the
 # joint motor or object"); the steady force afterwards is the controller's blocked
 # effort, far smaller. See stiffness_sweep.yaml for the dependence on Ke.
@@ -13,18 +13,18 @@ initial:
   q_deg: {j1: 45, j2: 60}        # fingertip at x = 22.4 mm
 controller:
   kind: joint_ct
-  omega_n_rad_per_s: 20
+  omega_n_rad_per_s: 40
   zeta: 1.0
   reference: exponential
-  time_constant_s: 0.05
+  time_constant_s: 0.05         # fast reference: the tip reaches the wall at about 0.5 m/s
   targets_deg: {j1: 15, j2: 30}  # free end position: x = 83.6 mm
 objects:
   - name: wall
     shape: half_space
-    position_mm: [80, 0, 0]      # xe = 80 mm, 3.6 mm short of the free end position
+    position_mm: [62, 0, 0]      # xe = 62 mm, 21.6 mm short of the free end position
     normal: [-1, 0, 0]           # the free side faces the finger
     stiffness_N_per_m: 1.0e7     # Ke
-    damping_N_s_per_m: 0         # Be
+    damping_N_s_per_m: 50        # Be (about 0.1 of critical at Ke = 1e7)
 contacts:
   - name: tip
     link: tip
@@ -34,5 +34,5 @@ contact_model:
 integrator:
   name: cvode
   accuracy: 1.0e-6
-duration_s: 1.0
-sample_interval_s: 0.0005
+duration_s: 0.5
+sample_interval_s: 2.0e-5       # resolves the impact, which lasts about pi sqrt(m_eff/Ke) ~ 0.15 ms at Ke = 1e7

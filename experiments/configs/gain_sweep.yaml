@@ -9,15 +9,15 @@ controller:
   kp: 400                        # 1/s², swept below
   kd: 40                         # 1/s, swept below
   reference: exponential
-  time_constant_s: 0.05
+  time_constant_s: 0.05         # fast reference: the tip reaches the wall at about 0.5 m/s
   targets_deg: {j1: 15, j2: 30}  # free end position: x = 83.6 mm
 objects:
   - name: wall
     shape: half_space
-    position_mm: [80, 0, 0]      # xe = 80 mm, 3.6 mm short of the free end position
+    position_mm: [62, 0, 0]      # xe = 62 mm, 21.6 mm short of the free end position
     normal: [-1, 0, 0]           # the free side faces the finger
     stiffness_N_per_m: 1.0e5     # Ke (fixed)
-    damping_N_s_per_m: 0         # Be
+    damping_N_s_per_m: 50        # Be (about 0.1 of critical at Ke = 1e7)
 contacts:
   - name: tip
     link: tip
@@ -27,8 +27,8 @@ contact_model:
 integrator:
   name: cvode
   accuracy: 1.0e-6
-duration_s: 0.5
-sample_interval_s: 0.0005
+duration_s: 0.3
+sample_interval_s: 2.0e-5       # resolves the impact, which lasts about pi sqrt(m_eff/Ke) ~ 0.15 ms at Ke = 1e7
 sweep:
   mode: product
   parameters:
