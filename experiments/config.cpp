@@ -257,39 +257,29 @@ ContactPointConfig parseContact(const Reader& r, const YAML::Node& n, const std:
   return c;
 }
 
-std::vector<YAML::Node> expandValues(const Reader& r, const YAML::Node& n, const std::string& p) {
-  std::vector<YAML::Node> out;
+void parseValues(const Reader& r, const YAML::Node& n, const std::string& p, SweepParameter& sp) {
   const int kinds = (n["values"] ? 1 : 0) + (n["range"] ? 1 : 0) + (n["log_range"] ? 1 : 0);
   if (kinds != 1) r.fail(n, p, "give exactly one of values, range, log_range");
   if (const YAML::Node v = n["values"]) {
     if (!v.IsSequence() || v.size() == 0) r.fail(v, p + ".values", "expected a non-empty list");
     for (const auto& x : v) {
       if (!x.IsScalar()) r.fail(x, p + ".values", "expected scalars");
-      out.push_back(YAML::Clone(x));
+      sp.values.push_back(x.Scalar());
     }
-    return out;
+    return;
   }
-  const bool log = static_cast<bool>(n["log_range"]);
-  const std::string key = log ? "log_range" : "range";
+  sp.is_range = true;
+  sp.log = static_cast<bool>(n["log_range"]);
+  const std::string key = sp.log ? "log_range" : "range";
   const YAML::Node rg = n[key];
   r.checkKeys(rg, p + "." + key, {"from", "to", "num"});
-  const double from = r.number(rg, p + "." + key, "from", NAN), to = r.number(rg, p + "." + key, "to", NAN);
   if (!rg["from"] || !rg["to"] || !rg["num"]) r.fail(rg, p + "." + key, "needs from, to and num");
+  sp.from = r.number(rg, p + "." + key, "from", NAN);
+  sp.to = r.number(rg, p + "." + key, "to", NAN);
   const double numd = r.number(rg, p + "." + key, "num", 0);
-  if (numd < 1 || numd != std::floor(numd) || numd > 1e7) r.fail(rg["num"], p + "." + key + ".num", "must be a positive integer");
-  const int num = static_cast<int>(numd);
-  if (log && !(from > 0 && to > 0)) r.fail(rg, p + "." + key, "log_range needs from > 0 and to > 0");
-  for (int i = 0; i < num; ++i) {
-    const double f = num == 1 ? 0.0 : static_cast<double>(i) / (num - 1);
-    // log: 10^(log10 from + f (log10 to - log10 from)) (exact at powers of ten); linear: from + f (to - from)
-    const double v = log ? std::pow(10.0, std::log10(from) + f * (std::log10(to) - std::log10(from)))
-                         : from + f * (to - from);
-    std::ostringstream os;
-    os.precision(17);
-    os << v;
-    out.push_back(YAML::Node(os.str()));
-  }
-  return out;
+  if (numd < 1 || numd != std::floor(numd) || numd > 1e12) r.fail(rg["num"], p + "." + key + ".num", "must be a positive integer");
+  sp.num = static_cast<size_t>(numd);
+  if (sp.log && !(sp.from > 0 && sp.to > 0)) r.fail(rg, p + "." + key, "log_range needs from > 0 and to > 0");
 }
 
 SweepConfig parseSweep(const Reader& r, const YAML::Node& n) {
@@ -306,17 +296,29 @@ SweepConfig parseSweep(const Reader& r, const YAML::Node& n) {
     sp.path = r.string(ps[i], p, "path", "");
     if (sp.path.empty()) r.fail(ps[i], p + ".path", "required: a dotted config path");
     if (sp.path.rfind("sweep", 0) == 0) r.fail(ps[i], p + ".path", "cannot sweep the sweep section");
-    sp.values = expandValues(r, ps[i], p);
+    parseValues(r, ps[i], p, sp);
     s.parameters.push_back(sp);
   }
   if (s.mode == "zip")
     for (const auto& sp : s.parameters)
-      if (sp.values.size() != s.parameters[0].values.size())
+      if (sp.size() != s.parameters[0].size())
         r.fail(ps, "sweep.parameters", "zip mode needs lists of equal length ('" + sp.path + "' differs)");
   return s;
 }
 
 }  // namespace
+
+std::string SweepParameter::value(size_t i) const {
+  if (!is_range) return values.at(i);
+  const double f = num == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(num - 1);
+  // log: 10^(log10 from + f (log10 to - log10 from)) (exact at powers of ten); linear: from + f (to - from)
+  const double v = log ? std::pow(10.0, std::log10(from) + f * (std::log10(to) - std::log10(from)))
+                       : from + f * (to - from);
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
 
 YAML::Node readConfigYaml(const std::string& path) {
   std::error_code ec;

@@ -99,9 +99,17 @@ struct OutputConfig {
   bool plots = true;
 };
 
+/// One swept parameter: an explicit list, or a (log) range expanded on demand
+/// (a million-value range costs nothing until it is run).
 struct SweepParameter {
   std::string path;                 ///< dotted path into the config, e.g. objects.0.stiffness_N_per_m
-  std::vector<YAML::Node> values;   ///< expanded values (scalars)
+  std::vector<std::string> values;  ///< explicit list (scalars as written)
+  bool is_range = false, log = false;
+  double from = 0, to = 0;
+  size_t num = 0;
+  size_t size() const { return is_range ? num : values.size(); }
+  /// Value i as text: the list entry, or the range point (shortest round-trip decimal).
+  std::string value(size_t i) const;
 };
 
 struct SweepConfig {

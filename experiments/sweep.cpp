@@ -7,11 +7,11 @@ namespace handsim {
 
 size_t sweepSize(const SweepConfig& s) {
   if (!s.present || s.parameters.empty()) return 0;
-  if (s.mode == "zip") return s.parameters[0].values.size();
+  if (s.mode == "zip") return s.parameters[0].size();
   size_t n = 1;
   for (const auto& p : s.parameters) {
-    if (n > SIZE_MAX / std::max<size_t>(1, p.values.size())) return SIZE_MAX;
-    n *= p.values.size();
+    if (n > SIZE_MAX / std::max<size_t>(1, p.size())) return SIZE_MAX;
+    n *= p.size();
   }
   return n;
 }
@@ -51,12 +51,12 @@ std::vector<SweepRun> expandSweep(const SweepConfig& s, size_t max_runs) {
     std::vector<size_t> pick(np);
     // product: last parameter fastest
     for (size_t p = np; p-- > 0;) {
-      const size_t m = s.parameters[p].values.size();
+      const size_t m = s.parameters[p].size();
       pick[p] = s.mode == "zip" ? k : rem % m;
       if (s.mode != "zip") rem /= m;
     }
     for (size_t p = 0; p < np; ++p)
-      r.params.emplace_back(s.parameters[p].path, s.parameters[p].values[pick[p]].Scalar());
+      r.params.emplace_back(s.parameters[p].path, s.parameters[p].value(pick[p]));
     r.id = runId(r.params);
     runs.push_back(std::move(r));
   }

@@ -145,7 +145,15 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
       throw ConfigError(std::string(e.what()) + " (in sweep run " + std::to_string(r.index) + ")");
     }
   }
-  validateExperiment(configs.front());
+  // Model-level checks (names, limits, reachability) for every run this process will do.
+  for (size_t i = 0; i < runs.size(); ++i) {
+    if (opt.shard && !opt.shard->contains(runs[i])) continue;
+    try {
+      validateExperiment(configs[i]);
+    } catch (const ConfigError& e) {
+      throw ConfigError(std::string(e.what()) + " (in sweep run " + std::to_string(runs[i].index) + ")");
+    }
+  }
 
   const fs::path out(opt.out_dir);
   fs::create_directories(out / "runs");

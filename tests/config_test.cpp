@@ -109,10 +109,11 @@ TEST(Config, SweepExpandsValuesRangesAndLogRanges) {
   const Config cfg = loadConfig(c.path);
   ASSERT_TRUE(cfg.sweep.present);
   ASSERT_EQ(cfg.sweep.parameters.size(), 3u);
-  EXPECT_EQ(cfg.sweep.parameters[0].values.size(), 5u);
-  EXPECT_EQ(cfg.sweep.parameters[0].values[2].Scalar(), "100000");  // exact at powers of ten
-  EXPECT_DOUBLE_EQ(cfg.sweep.parameters[0].values[4].as<double>(), 1e7);
-  EXPECT_DOUBLE_EQ(cfg.sweep.parameters[2].values[1].as<double>(), 1.5);
+  EXPECT_EQ(cfg.sweep.parameters[0].size(), 5u);
+  EXPECT_EQ(cfg.sweep.parameters[0].value(2), "100000");  // exact at powers of ten
+  EXPECT_EQ(cfg.sweep.parameters[0].value(4), "10000000");
+  EXPECT_EQ(cfg.sweep.parameters[2].value(1), "1.5");
+  EXPECT_EQ(cfg.sweep.parameters[1].value(1), "2");
   const std::string zip = errorOf(kHand +
                                   "sweep:\n  mode: zip\n  parameters:\n    - path: a\n      values: [1, 2]\n"
                                   "    - path: b\n      values: [1]\n");

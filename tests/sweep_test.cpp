@@ -12,8 +12,11 @@ SweepConfig twoByThree(const std::string& mode = "product") {
   SweepConfig s;
   s.present = true;
   s.mode = mode;
-  SweepParameter a{"a", {YAML::Node("1"), YAML::Node("2")}};
-  SweepParameter b{"b.c", {YAML::Node("x"), YAML::Node("y"), YAML::Node("z")}};
+  SweepParameter a, b;
+  a.path = "a";
+  a.values = {"1", "2"};
+  b.path = "b.c";
+  b.values = {"x", "y", "z"};
   if (mode == "zip") b.values.pop_back();
   s.parameters = {a, b};
   return s;

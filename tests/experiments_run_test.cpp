@@ -1,0 +1,202 @@
+// `handsim run`: every shipped config runs (shortened) and its outputs parse;
+// CSV headers carry units; bad input is refused before anything is written;
+// a diverging run ends failed with a kept, marked partial CSV.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+
+#include "experiments/config.h"
+#include "experiments/csv_writer.h"
+#include "experiments/run.h"
+#include "tests/experiments_test_util.h"
+
+using namespace handsim;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A shipped config with duration and sampling overridden (paths stay relative to it).
+Config shortened(const std::string& file, double duration_s, double sample_s) {
+  const std::string path = test::shippedConfig(file);
+  YAML::Node root = readConfigYaml(path);
+  setConfigPath(root, "duration_s", YAML::Node(formatDouble(duration_s)));
+  setConfigPath(root, "sample_interval_s", YAML::Node(formatDouble(sample_s)));
+  root.remove("sweep");
+  return parseConfig(root, path);
+}
+
+std::vector<std::string> headerOf(const std::string& csv_path) {
+  const std::string text = test::slurp(csv_path);
+  std::vector<std::string> cols;
+  std::stringstream ss(text.substr(0, text.find('\n')));
+  for (std::string c; std::getline(ss, c, ',');) cols.push_back(c);
+  return cols;
+}
+
+bool has(const std::vector<std::string>& v, const std::string& s) { return std::find(v.begin(), v.end(), s) != v.end(); }
+
+size_t dataRows(const std::string& csv_path) {
+  const std::string t = test::slurp(csv_path);
+  return std::count(t.begin(), t.end(), '\n') - 1;
+}
+
+}  // namespace
+
+TEST(ExperimentsRun, PaperJointConfigRunsAndTracksTableII) {
+  const Config cfg = shortened("barrett_paper_joint.yaml", 0.05, 0.01);
+  const std::string out = test::freshDir("out");
+  const RunOutcome oc = runExperiment(cfg, out);
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  const auto h = headerOf(out + "/trajectory.csv");
+  EXPECT_EQ(h.front(), "time_s");
+  for (const char* c : {"f1_j2_q_rad", "f1_j2_qdes_rad", "f1_j2_qdot_rad_per_s", "f1_j2_tau_Nm", "f3_j3_q_rad",
+                        "f1_tip_x_m", "f2_tip_y_m", "f3_tip_z_m"})
+    EXPECT_TRUE(has(h, c)) << c;
+  EXPECT_EQ(dataRows(out + "/trajectory.csv"), 6u);  // t = 0, 0.01, ..., 0.05
+  const auto meta = nlohmann::json::parse(test::slurp(out + "/meta.json"));
+  EXPECT_EQ(meta["status"], "ok");
+  EXPECT_EQ(meta["config"]["hand"]["coupled"], false);
+  EXPECT_TRUE(meta["integrator"].contains("steps"));
+  EXPECT_TRUE(meta.contains("git_revision"));
+  EXPECT_TRUE(meta.contains("wall_time_s"));
+}
+
+TEST(ExperimentsRun, PaperCartesianConfigLogsDesiredTip) {
+  const Config cfg = shortened("barrett_paper_cartesian.yaml", 0.05, 0.01);
+  const std::string out = test::freshDir("out");
+  const RunOutcome oc = runExperiment(cfg, out);
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  const auto h = headerOf(out + "/trajectory.csv");
+  for (const char* c : {"finger_tip_x_m", "finger_tipdes_x_m", "finger_tipdes_z_m", "j1_qdes_rad"})
+    EXPECT_TRUE(has(h, c)) << c;
+  EXPECT_TRUE(std::isfinite(oc.metrics.rms_tip_error_m));
+}
+
+TEST(ExperimentsRun, PaperContactConfigHitsTheWall) {
+  // 0.08 s: the tip reaches the wall at about 0.06 s
+  const Config cfg = shortened("barrett_paper_contact.yaml", 0.08, 2e-5);
+  const std::string out = test::freshDir("out");
+  const RunOutcome oc = runExperiment(cfg, out);
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  const auto h = headerOf(out + "/trajectory.csv");
+  EXPECT_TRUE(has(h, "tip_depth_m"));
+  EXPECT_TRUE(has(h, "tip_fn_N"));
+  for (const auto& c : h) {
+    if (c.find("_fn") == std::string::npos) continue;
+    EXPECT_EQ(c.substr(c.size() - 5), "_fn_N") << c;
+  }
+  // the paper's order of magnitude (~175 N), set by the documented impact parameters
+  EXPECT_GT(oc.metrics.peak_fn_N, 100.0);
+  EXPECT_LT(oc.metrics.peak_fn_N, 300.0);
+  const auto meta = nlohmann::json::parse(test::slurp(out + "/meta.json"));
+  EXPECT_GE(meta["integrator"]["root_events"].get<long>(), 1);
+}
+
+TEST(ExperimentsRun, SweepConfigsParseAndTheirFirstRunValidates) {
+  for (const char* f : {"stiffness_sweep.yaml", "gain_sweep.yaml"}) {
+    const Config cfg = loadConfig(test::shippedConfig(f));
+    EXPECT_TRUE(cfg.sweep.present) << f;
+    EXPECT_NO_THROW(validateExperiment(cfg)) << f;
+  }
+  EXPECT_NO_THROW(validateExperiment(loadConfig(test::shippedConfig("example_commented.yaml"))));
+}
+
+TEST(ExperimentsRun, TargetOutsideJointLimitsIsRefusedBeforeWriting) {
+  YAML::Node root = readConfigYaml(test::shippedConfig("barrett_paper_joint.yaml"));
+  setConfigPath(root, "controller.targets_deg.f1_j3", YAML::Node("60"));  // distal range 0-48°
+  const Config cfg = parseConfig(root, test::shippedConfig("barrett_paper_joint.yaml"));
+  const std::string out = test::freshDir("out");
+  try {
+    runExperiment(cfg, out);
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("controller.targets_deg.f1_j3"), std::string::npos) << m;
+    EXPECT_NE(m.find("limits"), std::string::npos) << m;
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ExperimentsRun, UnknownOrCoupledJointNamesAreRefused) {
+  YAML::Node root = readConfigYaml(test::shippedConfig("barrett_paper_joint.yaml"));
+  setConfigPath(root, "controller.targets_deg.f9_j2", YAML::Node("10"));
+  const Config bad = parseConfig(root, test::shippedConfig("barrett_paper_joint.yaml"));
+  EXPECT_THROW(validateExperiment(bad), ConfigError);
+  YAML::Node coupled = readConfigYaml(test::shippedConfig("barrett_paper_joint.yaml"));
+  setConfigPath(coupled, "hand.coupled", YAML::Node("true"));
+  try {
+    validateExperiment(parseConfig(coupled, test::shippedConfig("barrett_paper_joint.yaml")));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("is coupled to"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentsRun, UnreachableCartesianTargetNamesTargetAndFinger) {
+  YAML::Node root = readConfigYaml(test::shippedConfig("barrett_paper_cartesian.yaml"));
+  setConfigPath(root, "controller.target_mm.xyz", YAML::Load("[300, 0, 0]"));
+  const std::string out = test::freshDir("out");
+  try {
+    runExperiment(parseConfig(root, test::shippedConfig("barrett_paper_cartesian.yaml")), out);
+    FAIL();
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("unreachable"), std::string::npos) << m;
+    EXPECT_NE(m.find("planar_finger"), std::string::npos) << m;
+    EXPECT_NE(m.find("0.3"), std::string::npos) << m;  // the target, in m
+  }
+  EXPECT_FALSE(fs::exists(out));
+}
+
+TEST(ExperimentsRun, WallStartingInsideTheHandIsRefused) {
+  YAML::Node root = readConfigYaml(test::shippedConfig("barrett_paper_contact.yaml"));
+  setConfigPath(root, "objects.0.position_mm", YAML::Load("[10, 0, 0]"));  // the tip starts at x = 22 mm
+  try {
+    validateExperiment(parseConfig(root, test::shippedConfig("barrett_paper_contact.yaml")));
+    FAIL();
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("wall"), std::string::npos) << e.what();
+  }
+}
+
+TEST(ExperimentsRun, DivergingRunFailsWithTimeReasonAndPartialCsv) {
+  // Absurd gravity: the state overflows to NaN within the first steps.
+  const std::string dir = test::freshDir("cfg");
+  const std::string cfg_path = test::writeText(
+      dir + "/diverge.yaml", "hand:\n  urdf: " + test::urdf("planar_finger.urdf") +
+                                 "\n  gravity_m_per_s2: [0, 0, -1.0e300]\ncontroller:\n  kind: none\n"
+                                 "integrator: {name: rk-merson}\nduration_s: 1\nsample_interval_s: 0.01\n");
+  const std::string out = dir + "/out";
+  // a finished run's files already in the folder must not survive (regression)
+  test::writeText(out + "/trajectory.csv", "time_s\n0\n");
+  const RunOutcome oc = runExperiment(loadConfig(cfg_path), out);
+  EXPECT_FALSE(oc.ok);
+  EXPECT_EQ(oc.status, "failed");
+  EXPECT_LT(oc.t_end_s, 1.0);
+  EXPECT_FALSE(oc.reason.empty());
+  EXPECT_FALSE(fs::exists(out + "/trajectory.csv"));
+  ASSERT_TRUE(fs::exists(out + "/trajectory.partial.csv"));
+  EXPECT_GE(dataRows(out + "/trajectory.partial.csv"), 1u);
+  const auto meta = nlohmann::json::parse(test::slurp(out + "/meta.json"));
+  EXPECT_EQ(meta["status"], "failed");
+  EXPECT_EQ(meta["trajectory"], "trajectory.partial.csv");
+  EXPECT_EQ(meta["trajectory_complete"], false);
+  EXPECT_FALSE(meta["reason"].get<std::string>().empty());
+  // through the CLI: non-zero exit with the reason
+  const test::CliResult r = test::runCli("run " + cfg_path + " --out " + dir + "/cli_out");
+  EXPECT_EQ(r.status, 3) << r.out;
+  EXPECT_NE(r.out.find("failed"), std::string::npos) << r.out;
+}
+
+TEST(ExperimentsRun, CliReportsConfigErrorsWithFileLineAndKey) {
+  const std::string dir = test::freshDir("cfg");
+  const std::string cfg_path = test::writeText(
+      dir + "/typo.yaml", "hand:\n  urdf: " + test::urdf("planar_finger.urdf") + "\ncontroler:\n  kind: none\n");
+  const test::CliResult r = test::runCli("run " + cfg_path + " --out " + dir + "/out");
+  EXPECT_EQ(r.status, 1);
+  EXPECT_NE(r.out.find("typo.yaml:3"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("did you mean 'controller'"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}
