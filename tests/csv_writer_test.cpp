@@ -34,6 +34,7 @@ TEST(CsvWriter, DecimalPointIgnoresLocale) {
 
 TEST(CsvWriter, FinishRenamesAbandonKeepsPartial) {
   const std::string dir = testing::TempDir() + "/csv_writer_test";
+  std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   {
     CsvWriter w(dir + "/ok.csv", {"time_s", "x_m"});
