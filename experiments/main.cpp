@@ -5,6 +5,7 @@
 
 #include "experiments/config.h"
 #include "experiments/run.h"
+#include "experiments/slurm.h"
 #include "experiments/sweep_driver.h"
 #include "model/hand_model.h"
 #include "model/model_error.h"
@@ -51,6 +52,16 @@ int main(int argc, char** argv) {
   sweep_cmd->add_flag("--resume", sweep_opt.resume, "Skip runs already complete in DIR");
   sweep_cmd->add_flag("--yes", sweep_opt.yes, "Allow very large sweeps");
   sweep_cmd->add_flag("--plot", do_plot, "Also make the sweep figures (plots/sweep_figures.py)");
+  handsim::SlurmOptions slurm_opt;
+  bool slurm = false;
+  int array_size = 0;
+  auto* slurm_flag = sweep_cmd->add_flag("--slurm", slurm, "Write DIR/sweep.sbatch (a Slurm job array) and DIR/merge.sbatch instead of running");
+  auto* array_opt = sweep_cmd->add_option("--array-size", array_size, "Slurm array tasks (default: min(runs, 100))")->needs(slurm_flag);
+  sweep_cmd->add_option("--partition", slurm_opt.partition, "Slurm partition")->needs(slurm_flag);
+  sweep_cmd->add_option("--time", slurm_opt.time_limit, "Slurm time limit per task (e.g. 1:00:00)")->needs(slurm_flag);
+  sweep_cmd->add_option("--cpus-per-task", slurm_opt.cpus_per_task, "CPUs (and --jobs) per Slurm task (default 1)")->needs(slurm_flag);
+  sweep_cmd->add_flag("--submit", slurm_opt.submit, "Submit the array with sbatch, then merge.sbatch after it (afterok)")->needs(slurm_flag);
+  slurm_flag->excludes(sweep_cmd->get_option("--shard"))->excludes(sweep_cmd->get_option("--jobs"));
 
   std::vector<std::string> merge_dirs;
   auto* merge_cmd = app.add_subcommand("merge", "Join the finished runs of sweep shards into one summary.csv");
@@ -78,6 +89,15 @@ int main(int argc, char** argv) {
                 << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
       if (do_plot && cfg.output.plots) plot("paper_figures.py --run " + out + " --out " + out);
       return oc.ok ? 0 : 3;
+    } else if (*sweep_cmd && slurm) {
+      if (array_opt->count()) slurm_opt.array_size = array_size;
+      sweep_opt.out_dir = defaultOut();
+      const handsim::SlurmSubmission sub = handsim::writeSlurmSweep(config_path, sweep_opt, slurm_opt);
+      std::cout << "slurm: " << sub.total_runs << " runs as an array of " << sub.array_size << " tasks: "
+                << sub.sweep_sbatch_path << ", then " << sub.merge_sbatch_path << "\n";
+      if (!sub.array_job_id.empty())
+        std::cout << "submitted array job " << sub.array_job_id << "\nsubmitted merge job " << sub.merge_job_id
+                  << " (afterok:" << sub.array_job_id << ")\n";
     } else if (*sweep_cmd) {
       if (!shard_spec.empty()) sweep_opt.shard = handsim::parseShard(shard_spec);
       sweep_opt.out_dir = defaultOut();

@@ -1,6 +1,7 @@
 #include "experiments/sweep_driver.h"
 
 #include <signal.h>
+#include <cerrno>
 #include <unistd.h>
 
 #include <atomic>
@@ -118,9 +119,14 @@ long exitAfterRuns() {
   return v ? std::atol(v) : -1;
 }
 
-}  // namespace
+// The validated sweep: every run's config parsed before anything is written.
+struct PreparedSweep {
+  std::vector<SweepRun> runs;
+  std::vector<Config> configs;
+  ordered_json sweep;  ///< sweep.json
+};
 
-SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
+PreparedSweep prepareSweep(const std::string& config_path, const SweepOptions& opt) {
   const YAML::Node root = readConfigYaml(config_path);
   const Config base = parseConfig(root, config_path);
   if (!base.sweep.present) throw ConfigError(config_path + ": no 'sweep:' section (use `handsim run` for one run)");
@@ -133,32 +139,66 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
                       std::to_string(static_cast<long long>(est_bytes / 1e9)) +
                       " GB); pass --yes to run more than " + std::to_string(opt.max_runs_without_yes));
   }
-  const std::vector<SweepRun> runs = expandSweep(base.sweep);
+  PreparedSweep p;
+  p.runs = expandSweep(base.sweep);
   // Validate every run's config before writing anything.
-  std::vector<Config> configs;
-  configs.reserve(runs.size());
-  for (const auto& r : runs) {
+  p.configs.reserve(p.runs.size());
+  for (const auto& r : p.runs) {
     const YAML::Node tree = applySweepRun(root, r);
     try {
-      configs.push_back(parseConfig(tree, config_path));
+      p.configs.push_back(parseConfig(tree, config_path));
     } catch (const ConfigError& e) {
       throw ConfigError(std::string(e.what()) + " (in sweep run " + std::to_string(r.index) + ")");
     }
   }
-  validateExperiment(configs.front());
+  validateExperiment(p.configs.front());
+  p.sweep = sweepJson(config_path, base.sweep, p.runs);
+  return p;
+}
 
-  const fs::path out(opt.out_dir);
+// Creates DIR/runs and DIR/sweep.json. Race-free when several shards start at
+// once (on one or many nodes): the first creates sweep.json (link-based,
+// writeFileIfAbsent), the others compare with it.
+void initSweepDir(const PreparedSweep& p, const std::string& out_dir) {
+  const fs::path out(out_dir);
   fs::create_directories(out / "runs");
-  const ordered_json sweep = sweepJson(config_path, base.sweep, runs);
   const fs::path sweep_file = out / "sweep.json";
-  std::error_code ec;
-  if (fs::exists(sweep_file, ec)) {
+  if (!writeFileIfAbsent(sweep_file.string(), p.sweep.dump(2) + "\n")) {
     const ordered_json old = ordered_json::parse(readFile(sweep_file.string()));
-    if (old["runs"] != sweep["runs"])
-      throw ConfigError(opt.out_dir + " holds a different sweep (sweep.json differs); use another --out");
-  } else {
-    writeFileAtomic(sweep_file.string(), sweep.dump(2) + "\n");
+    if (old["runs"] != p.sweep["runs"])
+      throw ConfigError(out_dir + " holds a different sweep (sweep.json differs); use another --out");
   }
+}
+
+// True if "<host>.<pid>" names a process that may still be running: another
+// host's (pids are per node: we cannot tell, so we never touch it) or a live
+// pid of this host (kill(pid, 0) succeeds, or fails with EPERM: another user's).
+bool tagMayBeAlive(const std::string& tag, const std::string& my_host) {
+  const size_t dot = tag.rfind('.');
+  if (dot == std::string::npos) return true;
+  if (tag.substr(0, dot) != my_host) return true;
+  const pid_t pid = static_cast<pid_t>(std::atol(tag.c_str() + dot + 1));
+  if (pid <= 0) return true;
+  if (pid == getpid()) return false;  // a leftover of an earlier process with our pid
+  return kill(pid, 0) == 0 || errno == EPERM;
+}
+
+}  // namespace
+
+size_t prepareSweepDir(const std::string& config_path, const SweepOptions& opt) {
+  const PreparedSweep p = prepareSweep(config_path, opt);
+  initSweepDir(p, opt.out_dir);
+  return p.runs.size();
+}
+
+SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
+  const PreparedSweep prepared = prepareSweep(config_path, opt);
+  const std::vector<SweepRun>& runs = prepared.runs;
+  const std::vector<Config>& configs = prepared.configs;
+  const ordered_json& sweep = prepared.sweep;
+  initSweepDir(prepared, opt.out_dir);
+  const fs::path out(opt.out_dir);
+  std::error_code ec;
 
   SweepReport rep;
   rep.total = runs.size();
@@ -173,14 +213,16 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
     }
     todo.push_back(i);
   }
-  // Leftovers of killed runs (ours and others') are never mistaken for results.
-  const std::string my_tmp_suffix = ".tmp." + std::to_string(getpid());
+  // Leftovers of killed runs (runs/<id>.tmp.<host>.<pid>/, ours and others') are
+  // never mistaken for results; those of dead processes of this host are removed.
+  const std::string my_tag = hostPidTag();
+  const std::string my_host = my_tag.substr(0, my_tag.rfind('.'));
+  const std::string my_tmp_suffix = ".tmp." + my_tag;
   for (const auto& e : fs::directory_iterator(out / "runs")) {
     const std::string name = e.path().filename().string();
     const size_t pos = name.find(".tmp.");
     if (pos == std::string::npos) continue;
-    const pid_t pid = static_cast<pid_t>(std::atol(name.c_str() + pos + 5));
-    if (pid > 0 && kill(pid, 0) == 0 && name.substr(pos) != my_tmp_suffix) continue;  // a live concurrent shard
+    if (tagMayBeAlive(name.substr(pos + 5), my_host)) continue;  // maybe a live concurrent shard
     fs::remove_all(e.path(), ec);
   }
 
@@ -226,7 +268,17 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
       }
       if (!oc.ok) ++failed;
       fs::remove_all(final_dir);
-      fs::rename(tmp_dir, final_dir);
+      std::error_code rename_ec;
+      fs::rename(tmp_dir, final_dir, rename_ec);
+      if (rename_ec) {
+        // another process (a requeued copy of this task) finished the same run
+        // first: its result is identical (deterministic runs), so keep it
+        if (readMeta(final_dir).is_null()) {
+          std::fprintf(stderr, "sweep: %s: cannot complete run (%s)\n", final_dir.c_str(), rename_ec.message().c_str());
+          ++failed;
+        }
+        fs::remove_all(tmp_dir, rename_ec);
+      }
       const size_t d = ++done;
       if (exit_after >= 0 && static_cast<long>(d) >= exit_after) std::_Exit(75);
       progress.tick(d);

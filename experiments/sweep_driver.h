@@ -2,8 +2,12 @@
 //
 // Layout of DIR: sweep.json (the expanded sweep), runs/<id>/{trajectory.csv,
 // meta.json} per finished run, summary.csv. A run is built in
-// runs/<id>.tmp.<pid>/ and renamed to runs/<id>/ when complete, so a killed
+// runs/<id>.tmp.<host>.<pid>/ and renamed to runs/<id>/ when complete, so a killed
 // sweep leaves no directory that looks finished; --resume skips finished runs.
+// Several shard processes (on one or many nodes) may share DIR: sweep.json is
+// created once (link-based) and compared by the others; summary.csv is replaced
+// atomically by each shard (whole files only; `handsim merge` writes the final
+// one); a sweep removes only the temp dirs of dead processes of its own host.
 #pragma once
 #include <optional>
 #include <string>
@@ -32,6 +36,11 @@ struct SweepReport {
 /// validated before anything is written (throws ConfigError). Failed runs do
 /// not stop the others; they are listed in summary.csv with their reason.
 SweepReport runSweep(const std::string& config_path, const SweepOptions& options);
+
+/// Validates the config and every run of the sweep as runSweep does (throws
+/// ConfigError), then creates out_dir/runs and out_dir/sweep.json (or checks that
+/// the existing sweep.json lists the same runs). Returns the number of runs.
+size_t prepareSweepDir(const std::string& config_path, const SweepOptions& options);
 
 /// Rebuilds summary.csv in out_dir from the finished runs found in `dirs`
 /// (shards of one sweep). Returns the number of runs missing (0: complete).
