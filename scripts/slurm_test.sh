@@ -81,6 +81,7 @@ else
   mkdir -p /run/munge /var/log/munge /var/lib/munge
   chown munge:munge /run/munge /var/log/munge /var/lib/munge
   chmod 755 /run/munge
+  touch "$T/log/munged.log" && chown munge:munge "$T/log/munged.log"
   runuser -u munge -- /usr/sbin/munged --log-file="$T/log/munged.log" \
     || cannot_run "munged did not start (see $T/log/munged.log)"
   for _ in $(seq 50); do [ -s /run/munge/munged.pid ] && break; sleep 0.1; done
@@ -176,7 +177,7 @@ submitted_id() { sed -n "s/^submitted $1 job \([0-9]*\).*/\1/p"; }
 # --- the sweep --------------------------------------------------------------------
 CFG="$T/slurm_sweep.yaml"
 sed -e "s#urdf: .*#urdf: $ROOT/model/hands/planar_finger.urdf#" \
-    -e "s#^duration_s: .*#duration_s: 3.0#" \
+    -e "s#^duration_s: .*#duration_s: 6.0#" \
     -e "s#^sample_interval_s: .*#sample_interval_s: 1.0e-3#" \
     "$ROOT/experiments/configs/stiffness_sweep.yaml" > "$CFG"
 N_TASKS=4
@@ -215,7 +216,8 @@ DONE_K="$(finished_in_shard "$T/cluster2" $K $N_TASKS)"
 expect_state "${A2}_$K" CANCELLED
 [ "$DONE_K" -lt "$SHARD_RUNS" ] ||
   fail "task ${A2}_$K finished all $SHARD_RUNS runs before scancel took effect: make the test runs longer"
-log "scancel ${A2}_$K after $DONE_K of its $SHARD_RUNS runs"
+TMP_LEFT="$(find "$T/cluster2/runs" -mindepth 1 -maxdepth 1 -name '*.tmp.*' | wc -l)"
+log "scancel ${A2}_$K after $DONE_K of its $SHARD_RUNS runs ($TMP_LEFT unfinished run dir(s) left behind)"
 wait_jobs "$A2"
 scontrol -o show job "$M2" | grep -q "JobState=PENDING" || fail "merge job $M2 should wait forever after a cancelled task"
 scancel "$M2"
