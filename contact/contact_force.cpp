@@ -1,6 +1,7 @@
 #include "contact/contact_force.h"
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 #include <stdexcept>
 
@@ -91,7 +92,8 @@ PairForce pairForce(const ContactModel::Data& d, const SimTK::State& state, cons
   // v_t = v_rel - (n · v_rel) n
   f.v_t_W = v_rel - SimTK::dot(n, v_rel) * n;
   if (d.options.friction)
-    f.F_t_W = regularizedCoulombFriction(m.mu_static, m.mu_dynamic, f.Fn, f.v_t_W,
+    f.F_t_W = regularizedCoulombFriction(pt.spec.mu_static >= 0 ? pt.spec.mu_static : m.mu_static,
+                                         pt.spec.mu_dynamic >= 0 ? pt.spec.mu_dynamic : m.mu_dynamic, f.Fn, f.v_t_W,
                                          d.options.friction_transition_velocity_m_per_s);
   // P_diss = (Fn - F_el) δ̇ - F_t · v_t
   const double F_el = d.options.law.kind == NormalForceLawKind::LinearSpringDamper
@@ -183,6 +185,12 @@ ContactModel::ContactModel(HandModel& model, const std::vector<ContactObjectSpec
     if (!(p.radius_m >= 0))
       throw std::invalid_argument("contact point '" + p.name + "': radius_m must be >= 0, got " +
                                   std::to_string(p.radius_m));
+    if (!std::isfinite(p.mu_static) || !std::isfinite(p.mu_dynamic) ||
+        (p.mu_static >= 0 && p.mu_dynamic >= 0 && p.mu_static < p.mu_dynamic) ||
+        ((p.mu_static >= 0) != (p.mu_dynamic >= 0)))
+      throw std::invalid_argument("contact point '" + p.name +
+                                  "': mu_static and mu_dynamic must both be >= 0 (mu_static >= mu_dynamic) or "
+                                  "both < 0 (the object's material)");
     const LinkInfo& link = model.link(p.link);
     ResolvedPoint rp;
     rp.spec = p;

@@ -24,6 +24,11 @@ struct ContactPointSpec {
   std::string link;
   SimTK::Vec3 p_L{0};
   double radius_m = 0;
+  /// Coulomb coefficients of this point's pairs (e.g. from the material
+  /// friction table for the link's and the object's materials); < 0: the
+  /// object's material mu_static / mu_dynamic.
+  double mu_static = -1;
+  double mu_dynamic = -1;
 };
 
 struct ContactOptions {

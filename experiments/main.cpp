@@ -1,9 +1,10 @@
-// handsim command-line program: model, run, sweep, merge.
+// handsim command-line program: model, run, sweep, merge, grasp.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 
 #include "experiments/config.h"
+#include "experiments/grasp_driver.h"
 #include "experiments/run.h"
 #include "experiments/sweep_driver.h"
 #include "model/hand_model.h"
@@ -57,6 +58,12 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("DIR", merge_dirs, "Sweep output directories")->required();
   merge_cmd->add_option("--out", out_dir, "Where to write summary.csv (default: the first DIR)");
 
+  bool no_plot = false;
+  auto* grasp_cmd = app.add_subcommand("grasp", "Auto-grasp an object: trajectory, grasp, contacts CSV, quality.json, GWS PNGs");
+  grasp_cmd->add_option("CONFIG", config_path, "YAML grasp config")->required();
+  grasp_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
+  grasp_cmd->add_flag("--no-plot", no_plot, "Skip the GWS figures (plots/gws_figures.py)");
+
   CLI11_PARSE(app, argc, argv);
 
   auto defaultOut = [&]() {
@@ -85,6 +92,15 @@ int main(int argc, char** argv) {
       std::cout << "sweep: " << r.selected << " of " << r.total << " runs selected, " << r.ran << " ran, "
                 << r.skipped << " skipped (complete), " << r.failed << " failed -> " << sweep_opt.out_dir << "\n";
       if (do_plot) plot("sweep_figures.py " + sweep_opt.out_dir + " --out " + sweep_opt.out_dir);
+    } else if (*grasp_cmd) {
+      const handsim::GraspConfig cfg = handsim::loadGraspConfig(config_path);
+      const std::string out = defaultOut();
+      const handsim::GraspOutcome g = handsim::runGrasp(cfg, out);
+      std::cout << "grasp: " << (g.ok ? "ok" : "failed (" + g.reason + ")") << " at t = " << g.t_end_s << " s, "
+                << g.final_contacts.size() << " contacts, force closure " << (g.final_quality.force_closure ? "yes" : "no")
+                << ", eps " << g.final_quality.epsilon << ", volume " << g.final_quality.volume << " -> " << out << "\n";
+      if (!no_plot && plot("gws_figures.py " + out) != 0) return 2;
+      return g.ok ? 0 : 3;
     } else if (*merge_cmd) {
       const std::string out = out_dir.empty() ? merge_dirs.front() : out_dir;
       const size_t missing = handsim::mergeSweeps(merge_dirs, out);

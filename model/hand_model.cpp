@@ -136,6 +136,7 @@ HandModel::HandModel(const HandDescription& desc, const ModelOptions& options)
     coef[2] = -o;
     std::vector<SimTK::MobilizedBodyIndex> bodies{f.mobod, joints_[cur].mobod};
     std::vector<SimTK::MobilizerQIndex> qs{SimTK::MobilizerQIndex(0), SimTK::MobilizerQIndex(0)};
+    coupler_of_joint_[static_cast<int>(ji)] = static_cast<int>(couplers_.size());
     couplers_.emplace_back(matter_, new SimTK::Function::Linear(coef), bodies, qs);
   }
   for (size_t ji = 0; ji < joints_.size(); ++ji) {
@@ -182,6 +183,16 @@ int HandModel::jointIndex(const std::string& name) const {
   for (size_t i = 0; i < joints_.size(); ++i)
     if (joints_[i].name == name) return static_cast<int>(i);
   throw ModelError(desc_.source + ": no joint named '" + name + "'");
+}
+
+const SimTK::Constraint::CoordinateCoupler& HandModel::coupler(int joint) const {
+  auto it = coupler_of_joint_.find(joint);
+  if (it == coupler_of_joint_.end())
+    throw ModelError(desc_.source + ": joint " +
+                     (joint >= 0 && joint < static_cast<int>(joints_.size()) ? "'" + joints_[joint].name + "'"
+                                                                            : std::to_string(joint)) +
+                     " has no coupler (not a coupled <mimic> joint, or enforce_mimic = false)");
+  return couplers_[it->second];
 }
 
 const LinkInfo& HandModel::link(const std::string& name) const {

@@ -80,6 +80,11 @@ class HandModel {
   const std::vector<int>& actuatedJoints() const { return actuated_; }
   int numActuated() const { return static_cast<int>(actuated_.size()); }
   int numCouplings() const { return static_cast<int>(couplers_.size()); }
+  /// The CoordinateCoupler that keeps coupled joint `joint` (index into joints())
+  /// on its leader, q = multiplier q_leader + offset; e.g. to release it with
+  /// Constraint::disable(state) (BarrettHand breakaway). Throws ModelError naming
+  /// the joint if it has no coupler (not coupled, or enforce_mimic = false).
+  const SimTK::Constraint::CoordinateCoupler& coupler(int joint) const;
 
   /// Joint / link by name. Throws ModelError naming the unknown name.
   int jointIndex(const std::string& name) const;
@@ -107,6 +112,7 @@ class HandModel {
   std::vector<LinkInfo> links_;
   std::vector<int> actuated_;
   std::vector<SimTK::Constraint::CoordinateCoupler> couplers_;
+  std::map<int, int> coupler_of_joint_;  ///< joint index -> index into couplers_
   bool finalized_ = false;
 };
 

@@ -1,0 +1,186 @@
+// `handsim grasp` (experiments/grasp_driver.h): the seed's mug example (a
+// BarrettHand wrap grasp of a cylinder), breakaway only on fingers whose
+// proximal link is obstructed, re-engagement on reversal, output files, and
+// bad input naming the key.
+#include "experiments/grasp_driver.h"
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "experiments/atomic_file.h"
+
+namespace fs = std::filesystem;
+
+namespace handsim {
+namespace {
+
+// ε recomputed from quality.json's contacts must match the driver's (same hull code, same input).
+constexpr double kEpsilonRecomputeTol = 1e-9;
+
+const std::string kConfig = std::string(HANDSIM_SOURCE_DIR) + "/experiments/configs/barrett_grasp_cylinder.yaml";
+
+YAML::Node shipped() { return YAML::LoadFile(kConfig); }
+
+std::string tempDir(const std::string& name) {
+  const fs::path p = fs::temp_directory_path() / ("handsim_grasp_test_" + name);
+  fs::remove_all(p);
+  return p.string();
+}
+
+std::string errorOf(const YAML::Node& root) {
+  try {
+    runGrasp(parseGraspConfig(root, kConfig), tempDir("bad"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+std::set<std::string> contactLinks(const GraspOutcome& g) {
+  std::set<std::string> s;
+  for (const auto& c : g.final_contacts) s.insert(c.link);
+  return s;
+}
+
+TEST(GraspDriver, BarrettWrapsCylinderInForceClosureWithBreakaway) {
+  const std::string out = tempDir("wrap");
+  const GraspOutcome g = runGrasp(loadGraspConfig(kConfig), out);
+  ASSERT_TRUE(g.ok) << g.reason;
+  // a wrap grasp: contacts on the proximal and the distal link of every finger
+  const std::set<std::string> links = contactLinks(g);
+  for (const char* f : {"f1", "f2", "f3"}) {
+    EXPECT_TRUE(links.count(std::string(f) + "_link2")) << f << " proximal";
+    EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
+  }
+  EXPECT_TRUE(g.final_quality.force_closure) << g.final_quality.degenerate_reason;
+  EXPECT_GT(g.final_quality.epsilon, 0);
+  EXPECT_GT(g.final_quality.volume, 0);
+  // every proximal link was obstructed: every clutch broke away and stays open
+  for (const auto& c : g.final_status.clutches) {
+    EXPECT_GE(c.breakaways, 1) << c.follower;
+    EXPECT_FALSE(c.engaged) << c.follower;
+    EXPECT_GT(c.first_breakaway_s, 0) << c.follower;
+  }
+  // each finger motor ended stopped by its distal link (the seed: "until another contact at the endpoints")
+  for (size_t a = 0; a < g.motor_names.size(); ++a) {
+    if (g.motor_names[a] == "f1_spread") continue;
+    const MotorStatus& m = g.final_status.motors[a];
+    EXPECT_EQ(m.mode, MotorMode::Stopped) << g.motor_names[a];
+    ASSERT_GE(m.stopped_by_link, 0) << g.motor_names[a];
+    EXPECT_EQ(g.link_names[m.stopped_by_link], g.motor_names[a].substr(0, 2) + "_link3");
+  }
+  // outputs; quality.json's contacts reproduce its ε
+  for (const char* f : {"trajectory.csv", "grasp.csv", "contacts.csv", "quality.json", "gws_force.json", "gws_torque.json",
+                        "meta.json"})
+    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const nlohmann::json q = nlohmann::json::parse(readFile((fs::path(out) / "quality.json").string()));
+  std::vector<GraspContact> cs;
+  for (const auto& c : q["contacts"]) {
+    GraspContact k;
+    for (int i = 0; i < 3; ++i) k.p_O[i] = c["p_O_m"][i], k.n_O[i] = c["n_O"][i];
+    k.mu = c["mu"];
+    cs.push_back(k);
+  }
+  const GwsResult re = evaluateGrasp(cs, Eigen::Vector3d::Zero(), q["max_radius_m"], q["cone_edges"]);
+  EXPECT_NEAR(re.epsilon, q["epsilon"].get<double>(), kEpsilonRecomputeTol);
+  const nlohmann::json fsl = nlohmann::json::parse(readFile((fs::path(out) / "gws_force.json").string()));
+  EXPECT_GT(fsl["vertices"].size(), 3u) << fsl["empty_reason"];
+  // rubber on glass: the table's 1.0 on every contact
+  for (const auto& c : g.final_contacts) EXPECT_DOUBLE_EQ(c.mu, 1.0);
+}
+
+TEST(GraspDriver, FreelyClosingFingerDoesNotBreakAwayAndClutchesReengageOnReversal) {
+  YAML::Node root = shipped();
+  // F3 has no contact geometry: it closes freely to its limit
+  YAML::Node links;
+  for (const char* l : {"f1_link2", "f1_link3", "f2_link2", "f2_link3"}) links.push_back(l);
+  root["contact_points"]["links"] = links;
+  root["auto_grasp"]["reverse_at_s"] = 1.1;
+  root["duration_s"] = 1.6;
+  const GraspOutcome g = runGrasp(parseGraspConfig(root, kConfig), tempDir("free"));
+  ASSERT_TRUE(g.ok) << g.reason;
+  for (const auto& c : g.final_status.clutches) {
+    if (c.follower == "f3_j3") {
+      EXPECT_EQ(c.breakaways, 0);
+      EXPECT_TRUE(c.engaged);
+    } else {
+      EXPECT_GE(c.breakaways, 1) << c.follower;
+      EXPECT_GE(c.reengagements, 1) << c.follower;
+      EXPECT_TRUE(c.engaged) << c.follower;
+    }
+  }
+}
+
+TEST(GraspDriver, BadInputNamesTheKey) {
+  {
+    YAML::Node r = shipped();
+    r["materials"]["links_default"] = "unobtainium";
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("materials.links_default"), std::string::npos) << e;
+    EXPECT_NE(e.find("unobtainium"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r["object"]["material"] = "cheese";
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("object.material"), std::string::npos) << e;
+  }
+  {
+    // a user table with mu < 0
+    const std::string dir = tempDir("table");
+    fs::create_directories(dir);
+    const std::string table = dir + "/neg.yaml";
+    std::ofstream(table) << "static_friction:\n  - {a: rubber, b: glass, mu: -0.5}\n";
+    YAML::Node r = shipped();
+    r["materials"]["table"] = table;
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("materials.table"), std::string::npos) << e;
+    EXPECT_NE(e.find("mu"), std::string::npos) << e;
+  }
+  {
+    // the mug sunk into the palm
+    YAML::Node r = shipped();
+    YAML::Node p;
+    for (double x : {0.0, 0.0, -20.0}) p.push_back(x);
+    r["object"]["position_mm"] = p;
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("object.position_mm"), std::string::npos) << e;
+    EXPECT_NE(e.find("overlaps"), std::string::npos) << e;
+    EXPECT_NE(e.find("palm"), std::string::npos) << e;
+  }
+  {
+    // through F1's proximal link at start
+    YAML::Node r = shipped();
+    YAML::Node p;
+    for (double x : {25.0, 85.0, 0.0}) p.push_back(x);
+    r["object"]["position_mm"] = p;
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("object.position_mm"), std::string::npos) << e;
+    EXPECT_NE(e.find("overlaps"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r["object"]["shape"] = "mesh";
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("object.shape"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r["auto_grasp"]["breakaway_torqe_Nm"] = 1;
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("breakaway_torque_Nm"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r["auto_grasp"]["velocity_deg_per_s"]["f1_j3"] = 10;
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("auto_grasp.velocity_deg_per_s.f1_j3"), std::string::npos) << e;
+  }
+}
+
+}  // namespace
+}  // namespace handsim
