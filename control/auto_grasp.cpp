@@ -46,6 +46,8 @@ AutoGraspController::AutoGraspController(const HandModel& model, const AutoGrasp
     throw std::invalid_argument("auto-grasp: motors: " + std::to_string(opt_.motors.size()) + " given, the hand has " +
                                 std::to_string(na) + " actuated DOFs");
   if (!opt_.contact_status) throw std::invalid_argument("auto-grasp: contact_status function is required");
+  if (!(opt_.leader_hold_kp_scale >= 1) || !std::isfinite(opt_.leader_hold_kp_scale))
+    throw std::invalid_argument("auto-grasp: leader_hold_kp_scale must be finite and >= 1");
   if (!(opt_.reengage_hysteresis > 0))
     throw std::invalid_argument("auto-grasp: reengage_hysteresis must be > 0");
   for (int a = 0; a < na; ++a) {
@@ -58,7 +60,7 @@ AutoGraspController::AutoGraspController(const HandModel& model, const AutoGrasp
     checkNonNegative(m.grip_torque, "grip_torque of joint '" + j.name + "'");
     if (!(m.torque_limit > 0))
       throw std::invalid_argument("auto-grasp: torque_limit of joint '" + j.name + "' must be > 0");
-    q_a_.push_back(j.q_index);
+    motor_joint_.push_back(model.actuatedJoints()[a]);
     lower_.push_back(j.has_limits ? j.lower : -INFINITY);
     upper_.push_back(j.has_limits ? j.upper : INFINITY);
   }
@@ -87,7 +89,6 @@ AutoGraspController::AutoGraspController(const HandModel& model, const AutoGrasp
     if (clutch_of_motor_[c.motor] >= 0)
       throw std::invalid_argument("auto-grasp: breakaway follower '" + b.follower + "': motor '" +
                                   joints[j.leader].name + "' already has a clutch");
-    c.q_f = j.q_index;
     c.m = j.multiplier;
     c.o = j.offset;
     c.torque = b.torque;
@@ -154,11 +155,11 @@ double AutoGraspController::motorTorque(const SimTK::State& s, const Mode& md, i
   if (c >= 0 && !md.clutches[c].engaged) {
     // q_mot = (q_f - o) / m
     const Clutch& cl = clutches_[c];
-    q_mot = (s.getQ()[cl.q_f] - cl.o) / cl.m;
-    u_mot = s.getU()[cl.q_f] / cl.m;
+    q_mot = (s.getQ()[qf(cl)] - cl.o) / cl.m;
+    u_mot = s.getU()[qf(cl)] / cl.m;
   } else {
-    q_mot = s.getQ()[q_a_[a]];
-    u_mot = s.getU()[q_a_[a]];
+    q_mot = s.getQ()[qa(a)];
+    u_mot = s.getU()[qa(a)];
   }
   double v_ref = 0;
   const double q_ref = qRef(md, a, s.getTime(), &v_ref);
@@ -179,12 +180,12 @@ void AutoGraspController::calcForce(const SimTK::State& s, SimTK::Vector_<SimTK:
     if (c >= 0 && !md.clutches[c].engaged) {
       const Clutch& cl = clutches_[c];
       const AutoGraspMotor& m = opt_.motors[a];
-      // follower: tau_f = tau_mot / m; leader held: tau_a = sat(Kp (q_hold - q_a) - Kd q̇_a)
-      mobilityForces[cl.q_f] += tau / cl.m;
-      mobilityForces[q_a_[a]] +=
-          sat(m.kp * (md.clutches[c].leader_hold - s.getQ()[q_a_[a]]) - m.kd * s.getU()[q_a_[a]], m.torque_limit);
+      // follower: tau_f = tau_mot / m; leader held: tau_a = sat(s Kp (q_hold - q_a) - Kd q̇_a)
+      mobilityForces[qf(cl)] += tau / cl.m;
+      mobilityForces[qa(a)] +=
+          sat(opt_.leader_hold_kp_scale * m.kp * (md.clutches[c].leader_hold - s.getQ()[qa(a)]) - m.kd * s.getU()[qa(a)], m.torque_limit);
     } else {
-      mobilityForces[q_a_[a]] += tau;
+      mobilityForces[qa(a)] += tau;
     }
   }
 }
@@ -203,7 +204,7 @@ void AutoGraspController::evalEvents(const SimTK::State& s, double* g) const {
                                                                             : 1.0;
     // re-engage: q_f - (m q_a + o) + hysteresis
     g[2 * c + 1] = engaged ? 1.0
-                           : s.getQ()[cl.q_f] - (cl.m * s.getQ()[q_a_[a]] + cl.o) + opt_.reengage_hysteresis;
+                           : s.getQ()[qf(cl)] - (cl.m * s.getQ()[qa(a)] + cl.o) + opt_.reengage_hysteresis;
   }
   g[2 * clutches_.size()] = std::isfinite(opt_.reverse_at_s) ? s.getTime() - opt_.reverse_at_s : -1.0;
 }
@@ -212,7 +213,7 @@ void AutoGraspController::onStart(SimTK::State& s) const {
   Mode& md = updMode(s);
   for (size_t a = 0; a < md.motors.size(); ++a) {
     md.motors[a].anchor_t = s.getTime();
-    md.motors[a].anchor_q = s.getQ()[q_a_[a]];
+    md.motors[a].anchor_q = s.getQ()[qa(a)];
   }
   latchContacts(s);
 }
@@ -269,9 +270,10 @@ void AutoGraspController::latchContacts(SimTK::State& s) const {
       const int a = ji.actuated_index >= 0 ? ji.actuated_index : (ji.coupled ? joints[ji.leader].actuated_index : -1);
       if (a < 0 || md.motors[a].mode == MotorMode::Stopped) continue;
       const int c = clutch_of_motor_[a];
-      // an engaged clutch whose follower is not before the link decides by torque
-      if (c >= 0 && md.clutches[c].engaged &&
-          std::find(path.begin(), path.end(), clutches_[c].joint) == path.end())
+      // a clutched motor stops only for links after its follower: before the
+      // follower, the engaged clutch decides by torque, and a broken-away
+      // motor no longer drives the (held) leader
+      if (c >= 0 && std::find(path.begin(), path.end(), clutches_[c].joint) == path.end())
         continue;
       const AutoGraspMotor& m = opt_.motors[a];
       double v = 0, q_mot = 0;

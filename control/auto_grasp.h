@@ -18,7 +18,8 @@
 // reference of that instant (non-backdrivable worm drive) and the motor drives
 // the follower alone in motor coordinates, q_mot = (q_f - o) / m,
 // tau_f = tau_mot / m (same motor power). A contact on links before f does not
-// stop a motor whose clutch is engaged (the clutch decides). The clutch
+// stop a clutched motor (engaged: the clutch decides; broken away: the motor
+// drives only f). The clutch
 // re-engages when the motion reverses back past the coupling line,
 // q_f < m q_a + o - hysteresis.
 //
@@ -62,6 +63,8 @@ struct AutoGraspOptions {
   std::vector<AutoGraspMotor> motors;   ///< one per model.actuatedJoints(), in that order
   std::vector<BreakawaySpec> breakaway;
   double reengage_hysteresis = 1e-4;    ///< rad, > 0
+  /// Broken away, the leader holds with Kp_hold = scale Kp (stiff, like the worm drive), >= 1.
+  double leader_hold_kp_scale = 20;
   /// From this time on every motor opens at -v from where it is (tests re-engagement); +inf: never.
   double reverse_at_s = std::numeric_limits<double>::infinity();
   LinkContactStatus contact_status;     ///< required
@@ -128,7 +131,6 @@ class AutoGraspController : public SimTK::Force::Custom::Implementation {
   struct Clutch {
     std::string follower;
     int joint = -1, motor = -1;
-    int q_f = -1;              ///< follower q index
     double m = 1, o = 0;       ///< q_f = m q_a + o
     double torque = 0;
   };
@@ -140,7 +142,10 @@ class AutoGraspController : public SimTK::Force::Custom::Implementation {
 
   const HandModel& model_;
   AutoGraspOptions opt_;
-  std::vector<int> q_a_;               ///< q index of each motor's leader joint
+  std::vector<int> motor_joint_;       ///< each motor's leader joint (index into model.joints())
+  // q (== u) indices exist once the model is finalized: looked up at use
+  int qa(int a) const { return model_.joints()[motor_joint_[a]].q_index; }
+  int qf(const Clutch& c) const { return model_.joints()[c.joint].q_index; }
   std::vector<double> lower_, upper_;  ///< motor-coordinate limits (engaged)
   std::vector<int> clutch_of_motor_;   ///< -1 or index into clutches_
   std::vector<Clutch> clutches_;

@@ -46,26 +46,20 @@ std::set<std::string> contactLinks(const GraspOutcome& g) {
   return s;
 }
 
-TEST(GraspDriver, BarrettWrapsCylinderInForceClosureWithBreakaway) {
-  const std::string out = tempDir("wrap");
+TEST(GraspDriver, BarrettGraspsMugInForceClosure) {
+  // The shipped mug config. With this URDF's 40° distal offset the fingertips
+  // lead, so the mug is first touched by the distal links: each motor stops
+  // there (joints before the link stop) and no proximal link is obstructed, so
+  // no clutch slips.
+  const std::string out = tempDir("mug");
   const GraspOutcome g = runGrasp(loadGraspConfig(kConfig), out);
   ASSERT_TRUE(g.ok) << g.reason;
-  // a wrap grasp: contacts on the proximal and the distal link of every finger
   const std::set<std::string> links = contactLinks(g);
-  for (const char* f : {"f1", "f2", "f3"}) {
-    EXPECT_TRUE(links.count(std::string(f) + "_link2")) << f << " proximal";
-    EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
-  }
+  for (const char* f : {"f1", "f2", "f3"}) EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
   EXPECT_TRUE(g.final_quality.force_closure) << g.final_quality.degenerate_reason;
   EXPECT_GT(g.final_quality.epsilon, 0);
   EXPECT_GT(g.final_quality.volume, 0);
-  // every proximal link was obstructed: every clutch broke away and stays open
-  for (const auto& c : g.final_status.clutches) {
-    EXPECT_GE(c.breakaways, 1) << c.follower;
-    EXPECT_FALSE(c.engaged) << c.follower;
-    EXPECT_GT(c.first_breakaway_s, 0) << c.follower;
-  }
-  // each finger motor ended stopped by its distal link (the seed: "until another contact at the endpoints")
+  for (const auto& c : g.final_status.clutches) EXPECT_EQ(c.breakaways, 0) << c.follower;
   for (size_t a = 0; a < g.motor_names.size(); ++a) {
     if (g.motor_names[a] == "f1_spread") continue;
     const MotorStatus& m = g.final_status.motors[a];
@@ -73,10 +67,10 @@ TEST(GraspDriver, BarrettWrapsCylinderInForceClosureWithBreakaway) {
     ASSERT_GE(m.stopped_by_link, 0) << g.motor_names[a];
     EXPECT_EQ(g.link_names[m.stopped_by_link], g.motor_names[a].substr(0, 2) + "_link3");
   }
-  // outputs; quality.json's contacts reproduce its ε
   for (const char* f : {"trajectory.csv", "grasp.csv", "contacts.csv", "quality.json", "gws_force.json", "gws_torque.json",
                         "meta.json"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  // quality.json's contacts reproduce its ε
   const nlohmann::json q = nlohmann::json::parse(readFile((fs::path(out) / "quality.json").string()));
   std::vector<GraspContact> cs;
   for (const auto& c : q["contacts"]) {
@@ -93,25 +87,48 @@ TEST(GraspDriver, BarrettWrapsCylinderInForceClosureWithBreakaway) {
   for (const auto& c : g.final_contacts) EXPECT_DOUBLE_EQ(c.mu, 1.0);
 }
 
-TEST(GraspDriver, FreelyClosingFingerDoesNotBreakAwayAndClutchesReengageOnReversal) {
+// A bar across F1 and F2 near their proximal joints: their proximal links are
+// obstructed first.
+YAML::Node barConfig() {
   YAML::Node root = shipped();
-  // F3 has no contact geometry: it closes freely to its limit
-  YAML::Node links;
-  for (const char* l : {"f1_link2", "f1_link3", "f2_link2", "f2_link3"}) links.push_back(l);
-  root["contact_points"]["links"] = links;
-  root["auto_grasp"]["reverse_at_s"] = 1.1;
-  root["duration_s"] = 1.6;
-  const GraspOutcome g = runGrasp(parseGraspConfig(root, kConfig), tempDir("free"));
+  YAML::Node p;
+  for (double x : {0.0, 100.0, 38.0}) p.push_back(x);
+  root["object"]["position_mm"] = p;
+  root["object"]["radius_mm"] = 20;
+  return root;
+}
+
+TEST(GraspDriver, BreakawayOnlyOnFingersWhoseProximalLinkIsObstructed) {
+  const GraspOutcome g = runGrasp(parseGraspConfig(barConfig(), kConfig), tempDir("bar"));
   ASSERT_TRUE(g.ok) << g.reason;
+  const std::set<std::string> links = contactLinks(g);
+  for (const char* f : {"f1", "f2"}) {
+    EXPECT_TRUE(links.count(std::string(f) + "_link2")) << f << " proximal";
+    EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
+  }
   for (const auto& c : g.final_status.clutches) {
     if (c.follower == "f3_j3") {
+      // F3 closes freely (to its limit): its clutch never slips
       EXPECT_EQ(c.breakaways, 0);
       EXPECT_TRUE(c.engaged);
     } else {
-      EXPECT_GE(c.breakaways, 1) << c.follower;
-      EXPECT_GE(c.reengagements, 1) << c.follower;
-      EXPECT_TRUE(c.engaged) << c.follower;
+      EXPECT_EQ(c.breakaways, 1) << c.follower;
+      EXPECT_FALSE(c.engaged) << c.follower;
     }
+  }
+}
+
+TEST(GraspDriver, ClutchesReengageWhenTheMotionReverses) {
+  YAML::Node root = barConfig();
+  root["auto_grasp"]["reverse_at_s"] = 0.8;
+  root["duration_s"] = 1.6;
+  const GraspOutcome g = runGrasp(parseGraspConfig(root, kConfig), tempDir("reverse"));
+  ASSERT_TRUE(g.ok) << g.reason;
+  for (const auto& c : g.final_status.clutches) {
+    if (c.follower == "f3_j3") continue;
+    EXPECT_EQ(c.breakaways, 1) << c.follower;
+    EXPECT_EQ(c.reengagements, 1) << c.follower;
+    EXPECT_TRUE(c.engaged) << c.follower;
   }
 }
 

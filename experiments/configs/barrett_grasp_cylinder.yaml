@@ -1,8 +1,12 @@
 # `handsim grasp`: the GraspIt! mug example (Miller & Allen, seed 000 §4.2):
 # a BarrettHand with rubber links wraps a glass cylinder lying across the palm.
 # The three finger motors close at the same velocity, the spread motor is 0.
-# Each proximal link touches the mug, the clutch breaks away and the distal
-# link keeps closing until it touches too (a wrap grasp).
+# With this URDF's 40° distal offset (GraspIt! BH8-262 "d1/3 + 40") the
+# fingertips lead: the distal links touch the mug first, each finger motor
+# stops there, no proximal link is obstructed and no clutch slips (a force-
+# closure fingertip grasp). An object near the proximal joints (the test's bar
+# at y = 100 mm, z = 38 mm, radius 20 mm) obstructs the proximal links: the
+# clutch breaks away and the distal link closes around it (a wrap).
 # Degrees and millimetres here, SI inside.
 hand:
   urdf: ../../model/hands/barrett_bh8.urdf
