@@ -6,3 +6,20 @@ foreach(src ${HANDSIM_BENCHES})
   target_link_libraries(${name} PRIVATE handsim benchmark::benchmark benchmark::benchmark_main)
   handsim_warnings(${name})
 endforeach()
+
+# Work-precision of handsim's integrators on the planar finger into a wall (bench/run.sh).
+add_executable(handsim_work_precision ${CMAKE_CURRENT_SOURCE_DIR}/work_precision.cpp)
+target_link_libraries(handsim_work_precision PRIVATE handsim)
+handsim_warnings(handsim_work_precision)
+
+# The MuJoCo peer of the same scenario: built only for the benchmark, when MuJoCo is found.
+find_package(mujoco QUIET)
+option(HANDSIM_BENCH_MUJOCO "Build the MuJoCo peer benchmark (needs libmujoco-dev)" ${mujoco_FOUND})
+if(HANDSIM_BENCH_MUJOCO)
+  if(NOT mujoco_FOUND)
+    message(FATAL_ERROR "HANDSIM_BENCH_MUJOCO is ON but MuJoCo was not found (apt-get install libmujoco-dev)")
+  endif()
+  add_executable(handsim_mujoco_peer ${CMAKE_CURRENT_SOURCE_DIR}/mujoco_peer.cpp)
+  target_link_libraries(handsim_mujoco_peer PRIVATE handsim mujoco::mujoco)
+  handsim_warnings(handsim_mujoco_peer)
+endif()
