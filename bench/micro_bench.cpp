@@ -6,7 +6,8 @@
 //
 // N = 0: no contact model. N = 1, 3: that many contact points (fingertip
 // first), all penetrating one half-space by >= 1 mm, the paper's law with
-// damping and regularised friction.
+// damping and regularised friction. The Barrett model is the coupled hand
+// (4 actuated DOFs, 3 mimic couplers) and, for comparison, the uncoupled one.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -28,6 +29,7 @@ struct Setup {
   std::vector<ContactPointSpec> points;  // up to 3, fingertip first
   SimTK::Vec3 wall_normal_W;             // outward; the points lie on its inner side
   double q_rad;                          // every actuated q
+  bool coupled = true;                   // enforce <mimic> (Constraint::CoordinateCoupler)
 };
 
 Setup planarSetup() {
@@ -41,9 +43,21 @@ Setup barrettSetup() {
           SimTK::Vec3(0, 0, -1), 0.4};
 }
 
+Setup barrettUncoupledSetup() {
+  Setup s = barrettSetup();
+  s.coupled = false;
+  return s;
+}
+
+ModelOptions modelOptions(const Setup& su) {
+  ModelOptions o;
+  o.enforce_mimic = su.coupled;
+  return o;
+}
+
 // Wall through the shallowest point, moved 1 mm outwards: every point penetrates.
 SimTK::Vec3 wallPoint(const HandDescription& desc, const Setup& su, int n) {
-  HandModel probe(desc);
+  HandModel probe(desc, modelOptions(su));
   probe.finalize();
   SimTK::State s = probe.makeState();
   setActuatedQ(probe, s, SimTK::Vector(probe.numActuated(), su.q_rad));
@@ -51,7 +65,7 @@ SimTK::Vec3 wallPoint(const HandDescription& desc, const Setup& su, int n) {
   double depth_min = 1e9;
   SimTK::Vec3 p_min;
   for (int i = 0; i < n; ++i) {
-    const SimTK::Vec3 p = stationLocationInWorld(probe, s, probe.link(su.points[i].link), su.points[i].p_L);
+    const SimTK::Vec3 p = stationLocationInWorld(probe, s, su.points[i].link, su.points[i].p_L);
     const double d = -SimTK::dot(p, su.wall_normal_W);
     if (d < depth_min) {
       depth_min = d;
@@ -64,7 +78,7 @@ SimTK::Vec3 wallPoint(const HandDescription& desc, const Setup& su, int n) {
 void stateDerivative(benchmark::State& bs, const Setup& su) {
   const int n = static_cast<int>(bs.range(0));
   const HandDescription desc = loadUrdfFile(hand(su.urdf));
-  HandModel model(desc);
+  HandModel model(desc, modelOptions(su));
   std::unique_ptr<ContactModel> contact;
   if (n > 0) {
     ContactMaterial m;
@@ -101,6 +115,10 @@ BENCHMARK(BM_StateDerivative_Planar)->ArgName("contacts")->Arg(0)->Arg(1)->Arg(3
 
 void BM_StateDerivative_Barrett(benchmark::State& bs) { stateDerivative(bs, barrettSetup()); }
 BENCHMARK(BM_StateDerivative_Barrett)->ArgName("contacts")->Arg(0)->Arg(1)->Arg(3);
+
+// 8 independent joints: the same hand without the three mimic couplers
+void BM_StateDerivative_BarrettUncoupled(benchmark::State& bs) { stateDerivative(bs, barrettUncoupledSetup()); }
+BENCHMARK(BM_StateDerivative_BarrettUncoupled)->ArgName("contacts")->Arg(0)->Arg(1)->Arg(3);
 
 // Fe = λ (Ke δ + Be δ̇) and the friction of one contact, over a sweep of δ
 void BM_ContactForceLaw(benchmark::State& bs) {

@@ -107,7 +107,7 @@ Timing timingRun(const HandDescription& desc, double Ke, const std::string& inte
       t.q2.push_back(s.getQ()[1]);
     }
     if (t.onset_s < 0 && dt < kTrajectorySample_s) {
-      const double x = stationLocationInWorld(*sc->model, s, sc->model->link("tip"), SimTK::Vec3(0))[0];
+      const double x = stationLocationInWorld(*sc->model, s, "tip", SimTK::Vec3(0))[0];
       if (x > wall_x) t.onset_s = s.getTime();
     }
   };
