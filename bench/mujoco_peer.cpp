@@ -6,7 +6,8 @@
 // disabled), integrated by MuJoCo's semi-implicit Euler and RK4 at fixed steps.
 // The control callback runs at every RK4 stage, so the force is a function of
 // the stage state. The error measures are those of work_precision.cpp against
-// the same reference (read from its reference.csv); the peak force is tracked
+// the same reference (read from its reference.csv; every dt divides the 10 ms
+// trajectory sample interval); the peak force is tracked
 // at every step with the same PeakTracker.
 //
 // Usage: handsim_mujoco_peer REFERENCE_CSV OUT_CSV [--quick]
@@ -186,7 +187,7 @@ int main(int argc, char** argv) {
   csv << "Ke_N_per_m,integrator,dt_s,status,cpu_s,wall_s,repeats,steps,rhs_evals,err_traj_rad,err_final_rad,peak_N,"
          "peak_ref_N,peak_rel_err,warnings,reference\n";
   const std::vector<double> dts = quick ? std::vector<double>{1e-3, 1e-4, 1e-5}
-                                        : std::vector<double>{1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6};
+                                        : std::vector<double>{1e-3, 5e-4, 2e-4, 1e-4, 5e-5, 2e-5, 1e-5, 5e-6, 2e-6, 1e-6};
   for (const auto& [Ke, ref] : refs) {
     for (int integ : {static_cast<int>(mjINT_EULER), static_cast<int>(mjINT_RK4)}) {
       const char* name = integ == mjINT_EULER ? "mujoco-euler" : "mujoco-rk4";

@@ -103,7 +103,8 @@ def best(rows, key, bound, setting):
     if not ok:
         return None
     r = min(ok, key=lambda r: fnum(r["cpu_s"]))
-    return r, f"{r['integrator']} {setting}={float(r[setting]):g}"
+    label = "acc" if setting == "accuracy" else "dt"
+    return r, f"{r['integrator']} {label} {float(r[setting]):g}"
 
 
 def fmt_ms(s):
@@ -186,8 +187,8 @@ def report(d):
             hk = [r for r in hs if fnum(r["Ke_N_per_m"]) == ke]
             mk = [r for r in mj if fnum(r["Ke_N_per_m"]) == ke]
             for label, key, bound in CLASSES:
-                h = best(hk, key, bound, "acc")
-                m = best(mk, key, bound, "dt")
+                h = best(hk, key, bound, "accuracy")
+                m = best(mk, key, bound, "dt_s")
                 ratio = fnum(h[0]["cpu_s"]) / fnum(m[0]["cpu_s"]) if h and m else math.nan
                 verdict = "met" if ratio <= 1 else ("not met" if h and m else ("met (MuJoCo never reaches it)" if h else "not met (handsim never reaches it)" if m else "-"))
                 out.append(f"| {ke:.0e} | {label} | {h[1] if h else 'none'} | {fmt_ms(h[0]['cpu_s']) if h else '-'} | "
