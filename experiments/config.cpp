@@ -1,5 +1,7 @@
 #include "experiments/config.h"
 
+#include "experiments/config_reader.h"
+
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -25,148 +27,8 @@ namespace {
 constexpr double kDeg = M_PI / 180;
 constexpr double kMm = 1e-3;
 
-// Reads typed values out of one YAML file with located error messages.
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
 
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
-    std::ostringstream os;
-    os << source_;
-    if (at && at.Mark().line >= 0) os << ":" << at.Mark().line + 1;
-    os << ": " << key << ": " << what;
-    throw ConfigError(os.str());
-  }
-
-  // Every key of `node` must be in `allowed`; else name the nearest valid key.
-  void checkKeys(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const {
-    if (!node.IsMap()) fail(node, path.empty() ? "(top level)" : path, "expected a mapping of keys");
-    for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
-      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
-      std::string best;
-      int best_d = 1 << 30;
-      for (const auto& a : allowed) {
-        const int d = editDistance(key, a);
-        if (d < best_d) {
-          best_d = d;
-          best = a;
-        }
-      }
-      fail(kv.first, join(path, key), "unknown key; did you mean '" + best + "'?");
-    }
-  }
-
-  static std::string join(const std::string& path, const std::string& key) {
-    return path.empty() ? key : path + "." + key;
-  }
-
-  double number(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a number");
-    double v;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "expected a number, got '" + n.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) fail(n, key, "expected a finite number, got '" + n.Scalar() + "'");
-    return v;
-  }
-
-  double number(const YAML::Node& parent, const std::string& path, const std::string& key, double def) const {
-    const YAML::Node n = parent[key];
-    return n ? number(n, join(path, key)) : def;
-  }
-
-  double positive(const YAML::Node& parent, const std::string& path, const std::string& key, double def) const {
-    const double v = number(parent, path, key, def);
-    if (!(v > 0)) fail(parent[key], join(path, key), "must be > 0");
-    return v;
-  }
-
-  double nonNegative(const YAML::Node& parent, const std::string& path, const std::string& key, double def) const {
-    const double v = number(parent, path, key, def);
-    if (!(v >= 0)) fail(parent[key], join(path, key), "must be >= 0");
-    return v;
-  }
-
-  bool boolean(const YAML::Node& parent, const std::string& path, const std::string& key, bool def) const {
-    const YAML::Node n = parent[key];
-    if (!n) return def;
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(n, join(path, key), "expected true or false, got '" + n.Scalar() + "'");
-    }
-  }
-
-  std::string string(const YAML::Node& parent, const std::string& path, const std::string& key,
-                     const std::string& def) const {
-    const YAML::Node n = parent[key];
-    if (!n) return def;
-    if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
-    return n.Scalar();
-  }
-
-  std::string choice(const YAML::Node& parent, const std::string& path, const std::string& key,
-                     const std::string& def, const std::vector<std::string>& options) const {
-    const std::string v = string(parent, path, key, def);
-    if (std::find(options.begin(), options.end(), v) == options.end()) {
-      std::string list;
-      for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
-      fail(parent[key], join(path, key), "'" + v + "' is not one of: " + list);
-    }
-    return v;
-  }
-
-  Vec3d vec3(const YAML::Node& parent, const std::string& path, const std::string& key, Vec3d def,
-             double scale) const {
-    const YAML::Node n = parent[key];
-    if (!n) return def;
-    if (!n.IsSequence() || n.size() != 3) fail(n, join(path, key), "expected a list of 3 numbers");
-    Vec3d v;
-    for (int i = 0; i < 3; ++i) v[i] = scale * number(n[i], join(path, key) + "[" + std::to_string(i) + "]");
-    return v;
-  }
-
-  std::map<std::string, double> numberMap(const YAML::Node& parent, const std::string& path, const std::string& key,
-                                          double scale) const {
-    std::map<std::string, double> out;
-    const YAML::Node n = parent[key];
-    if (!n) return out;
-    if (!n.IsMap()) fail(n, join(path, key), "expected a mapping joint: value");
-    for (const auto& kv : n) {
-      const std::string name = kv.first.as<std::string>();
-      out[name] = scale * number(kv.second, join(path, key) + "." + name);
-    }
-    return out;
-  }
-
-  PerJoint perJoint(const YAML::Node& parent, const std::string& path, const std::string& key) const {
-    PerJoint pj;
-    const YAML::Node n = parent[key];
-    if (!n) return pj;
-    if (n.IsScalar()) pj.all = number(n, join(path, key));
-    else pj.by_joint = numberMap(parent, path, key, 1.0);
-    return pj;
-  }
-
-  std::string resolvePath(const YAML::Node& parent, const std::string& path, const std::string& key) const {
-    const YAML::Node n = parent[key];
-    if (!n || !n.IsScalar()) fail(parent, join(path, key), "required: a file path");
-    std::filesystem::path p(n.Scalar());
-    if (p.is_relative()) p = std::filesystem::path(source_).parent_path() / p;
-    std::error_code ec;
-    if (!std::filesystem::exists(p, ec))
-      fail(n, join(path, key), "file not found: " + p.string() + " (relative paths are resolved against the config's folder)");
-    return std::filesystem::weakly_canonical(p).string();
-  }
-
- private:
-  std::string source_;
-};
-
-HandConfig parseHand(const Reader& r, const YAML::Node& n) {
+HandConfig parseHand(const ConfigReader& r, const YAML::Node& n) {
   r.checkKeys(n, "hand", {"urdf", "coupled", "base_xyz_mm", "base_rpy_deg", "gravity_m_per_s2", "joint_limits",
                           "limit_stiffness_Nm_per_rad"});
   HandConfig h;
@@ -180,7 +42,7 @@ HandConfig parseHand(const Reader& r, const YAML::Node& n) {
   return h;
 }
 
-ControllerConfig parseController(const Reader& r, const YAML::Node& n) {
+ControllerConfig parseController(const ConfigReader& r, const YAML::Node& n) {
   const std::string p = "controller";
   r.checkKeys(n, p, {"kind", "omega_n_rad_per_s", "zeta", "kp", "kd", "reference", "time_constant_s", "move_time_s",
                      "targets_deg", "target_mm", "effort_limit", "effort_limit_Nm", "mismatch",
@@ -217,7 +79,7 @@ ControllerConfig parseController(const Reader& r, const YAML::Node& n) {
   return c;
 }
 
-ObjectConfig parseObject(const Reader& r, const YAML::Node& n, const std::string& p) {
+ObjectConfig parseObject(const ConfigReader& r, const YAML::Node& n, const std::string& p) {
   r.checkKeys(n, p, {"name", "shape", "fixed", "position_mm", "rpy_deg", "normal", "size_mm", "radius_mm", "length_mm",
                      "mass_kg", "stiffness_N_per_m", "damping_N_s_per_m", "mu", "material"});
   ObjectConfig o;
@@ -246,7 +108,7 @@ ObjectConfig parseObject(const Reader& r, const YAML::Node& n, const std::string
   return o;
 }
 
-ContactPointConfig parseContact(const Reader& r, const YAML::Node& n, const std::string& p) {
+ContactPointConfig parseContact(const ConfigReader& r, const YAML::Node& n, const std::string& p) {
   r.checkKeys(n, p, {"name", "link", "point_mm", "radius_mm"});
   ContactPointConfig c;
   c.link = r.string(n, p, "link", "");
@@ -257,7 +119,7 @@ ContactPointConfig parseContact(const Reader& r, const YAML::Node& n, const std:
   return c;
 }
 
-void parseValues(const Reader& r, const YAML::Node& n, const std::string& p, SweepParameter& sp) {
+void parseValues(const ConfigReader& r, const YAML::Node& n, const std::string& p, SweepParameter& sp) {
   const int kinds = (n["values"] ? 1 : 0) + (n["range"] ? 1 : 0) + (n["log_range"] ? 1 : 0);
   if (kinds != 1) r.fail(n, p, "give exactly one of values, range, log_range");
   if (const YAML::Node v = n["values"]) {
@@ -282,7 +144,7 @@ void parseValues(const Reader& r, const YAML::Node& n, const std::string& p, Swe
   if (sp.log && !(sp.from > 0 && sp.to > 0)) r.fail(rg, p + "." + key, "log_range needs from > 0 and to > 0");
 }
 
-SweepConfig parseSweep(const Reader& r, const YAML::Node& n) {
+SweepConfig parseSweep(const ConfigReader& r, const YAML::Node& n) {
   r.checkKeys(n, "sweep", {"mode", "parameters"});
   SweepConfig s;
   s.present = true;
@@ -333,7 +195,7 @@ YAML::Node readConfigYaml(const std::string& path) {
 }
 
 Config parseConfig(const YAML::Node& root, const std::string& source) {
-  Reader r(source);
+  ConfigReader r(source);
   if (!root || !root.IsMap()) r.fail(root, "(top level)", "expected a mapping of sections");
   r.checkKeys(root, "", {"hand", "initial", "controller", "objects", "contacts", "contact_model", "integrator", "duration_s",
                          "sample_interval_s", "output", "sweep"});

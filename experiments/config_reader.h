@@ -1,0 +1,177 @@
+// Typed, located reads from one YAML config file: every error names
+// file:line, the dotted key and what was expected; unknown keys suggest the
+// nearest valid one. Shared by all config parsers (run/sweep, grasp, teleop).
+#pragma once
+#include <yaml-cpp/yaml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "experiments/config.h"
+
+namespace handsim {
+
+class ConfigReader {
+ public:
+  explicit ConfigReader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
+    std::ostringstream os;
+    os << source_;
+    if (at && at.Mark().line >= 0) os << ":" << at.Mark().line + 1;
+    os << ": " << key << ": " << what;
+    throw ConfigError(os.str());
+  }
+
+  // Every key of `node` must be in `allowed`; else name the nearest valid key.
+  void checkKeys(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const {
+    if (!node.IsMap()) fail(node, path.empty() ? "(top level)" : path, "expected a mapping of keys");
+    for (const auto& kv : node) {
+      const std::string key = kv.first.as<std::string>();
+      if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
+      std::string best;
+      int best_d = 1 << 30;
+      for (const auto& a : allowed) {
+        const int d = editDistance(key, a);
+        if (d < best_d) {
+          best_d = d;
+          best = a;
+        }
+      }
+      fail(kv.first, join(path, key), "unknown key; did you mean '" + best + "'?");
+    }
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  double number(const YAML::Node& n, const std::string& key) const {
+    if (!n.IsScalar()) fail(n, key, "expected a number");
+    double v;
+    try {
+      v = n.as<double>();
+    } catch (const YAML::Exception&) {
+      fail(n, key, "expected a number, got '" + n.Scalar() + "'");
+    }
+    if (!std::isfinite(v)) fail(n, key, "expected a finite number, got '" + n.Scalar() + "'");
+    return v;
+  }
+
+  double number(const YAML::Node& parent, const std::string& path, const std::string& key, double def) const {
+    const YAML::Node n = parent[key];
+    return n ? number(n, join(path, key)) : def;
+  }
+
+  double positive(const YAML::Node& parent, const std::string& path, const std::string& key, double def) const {
+    const double v = number(parent, path, key, def);
+    if (!(v > 0)) fail(parent[key], join(path, key), "must be > 0");
+    return v;
+  }
+
+  double nonNegative(const YAML::Node& parent, const std::string& path, const std::string& key, double def) const {
+    const double v = number(parent, path, key, def);
+    if (!(v >= 0)) fail(parent[key], join(path, key), "must be >= 0");
+    return v;
+  }
+
+  bool boolean(const YAML::Node& parent, const std::string& path, const std::string& key, bool def) const {
+    const YAML::Node n = parent[key];
+    if (!n) return def;
+    try {
+      return n.as<bool>();
+    } catch (const YAML::Exception&) {
+      fail(n, join(path, key), "expected true or false, got '" + n.Scalar() + "'");
+    }
+  }
+
+  std::string string(const YAML::Node& parent, const std::string& path, const std::string& key,
+                     const std::string& def) const {
+    const YAML::Node n = parent[key];
+    if (!n) return def;
+    if (!n.IsScalar()) fail(n, join(path, key), "expected a string");
+    return n.Scalar();
+  }
+
+  std::string choice(const YAML::Node& parent, const std::string& path, const std::string& key,
+                     const std::string& def, const std::vector<std::string>& options) const {
+    const std::string v = string(parent, path, key, def);
+    if (std::find(options.begin(), options.end(), v) == options.end()) {
+      std::string list;
+      for (const auto& o : options) list += (list.empty() ? "" : ", ") + o;
+      fail(parent[key], join(path, key), "'" + v + "' is not one of: " + list);
+    }
+    return v;
+  }
+
+  Vec3d vec3(const YAML::Node& parent, const std::string& path, const std::string& key, Vec3d def,
+             double scale) const {
+    const YAML::Node n = parent[key];
+    if (!n) return def;
+    if (!n.IsSequence() || n.size() != 3) fail(n, join(path, key), "expected a list of 3 numbers");
+    Vec3d v;
+    for (int i = 0; i < 3; ++i) v[i] = scale * number(n[i], join(path, key) + "[" + std::to_string(i) + "]");
+    return v;
+  }
+
+  std::map<std::string, double> numberMap(const YAML::Node& parent, const std::string& path, const std::string& key,
+                                          double scale) const {
+    std::map<std::string, double> out;
+    const YAML::Node n = parent[key];
+    if (!n) return out;
+    if (!n.IsMap()) fail(n, join(path, key), "expected a mapping joint: value");
+    for (const auto& kv : n) {
+      const std::string name = kv.first.as<std::string>();
+      out[name] = scale * number(kv.second, join(path, key) + "." + name);
+    }
+    return out;
+  }
+
+  std::vector<std::string> strings(const YAML::Node& parent, const std::string& path, const std::string& key) const {
+    std::vector<std::string> out;
+    const YAML::Node n = parent[key];
+    if (!n) return out;
+    if (!n.IsSequence()) fail(n, join(path, key), "expected a list of names");
+    for (const auto& e : n) {
+      if (!e.IsScalar() || e.Scalar().empty()) fail(e, join(path, key), "expected a non-empty name");
+      out.push_back(e.Scalar());
+    }
+    return out;
+  }
+
+  PerJoint perJoint(const YAML::Node& parent, const std::string& path, const std::string& key) const {
+    PerJoint pj;
+    const YAML::Node n = parent[key];
+    if (!n) return pj;
+    if (n.IsScalar()) pj.all = number(n, join(path, key));
+    else pj.by_joint = numberMap(parent, path, key, 1.0);
+    return pj;
+  }
+
+  /// A file path, relative paths resolved against the config's folder; must exist.
+  std::string resolveFile(const YAML::Node& n, const std::string& key) const {
+    if (!n || !n.IsScalar()) fail(n, key, "expected a file path");
+    std::filesystem::path p(n.Scalar());
+    if (p.is_relative()) p = std::filesystem::path(source_).parent_path() / p;
+    std::error_code ec;
+    if (!std::filesystem::exists(p, ec))
+      fail(n, key, "file not found: " + p.string() + " (relative paths are resolved against the config's folder)");
+    return std::filesystem::weakly_canonical(p).string();
+  }
+
+  std::string resolvePath(const YAML::Node& parent, const std::string& path, const std::string& key) const {
+    const YAML::Node n = parent[key];
+    if (!n || !n.IsScalar()) fail(parent, join(path, key), "required: a file path");
+    return resolveFile(n, join(path, key));
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace handsim
