@@ -1,4 +1,4 @@
-// handsim command-line program: model, run, sweep, merge, grasp.
+// handsim command-line program: model, run, sweep, merge, grasp, teleop.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
@@ -8,6 +8,7 @@
 #include "experiments/run.h"
 #include "experiments/slurm.h"
 #include "experiments/sweep_driver.h"
+#include "experiments/teleop_driver.h"
 #include "model/hand_model.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
@@ -75,6 +76,11 @@ int main(int argc, char** argv) {
   grasp_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
   grasp_cmd->add_flag("--no-plot", no_plot, "Skip the GWS figures (plots/gws_figures.py)");
 
+  auto* teleop_cmd = app.add_subcommand("teleop", "Replay a human hand recording on the BarrettHand: DIR/teleop.csv + meta.json");
+  teleop_cmd->add_option("CONFIG", config_path, "YAML teleop config")->required();
+  teleop_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
+  teleop_cmd->add_flag("--no-plot", no_plot, "Skip the figures (plots/teleop_figures.py)");
+
   CLI11_PARSE(app, argc, argv);
 
   auto defaultOut = [&]() {
@@ -121,6 +127,15 @@ int main(int argc, char** argv) {
                 << ", eps " << g.final_quality.epsilon << ", volume " << g.final_quality.volume << " -> " << out << "\n";
       if (!no_plot && plot("gws_figures.py " + out) != 0) return 2;
       return g.ok ? 0 : 3;
+    } else if (*teleop_cmd) {
+      const handsim::TeleopConfig cfg = handsim::loadTeleopConfig(config_path);
+      const std::string out = defaultOut();
+      const handsim::TeleopOutcome t = handsim::runTeleop(cfg, out);
+      std::cout << "teleop: " << (t.ok ? "ok" : "failed (" + t.reason + ")") << " at t = " << t.t_end_s << " s, "
+                << t.frames << " frames (" << t.flagged_frames << " flagged), max tip error at via points "
+                << t.max_tip_error_at_frames_m << " m -> " << out << "\n";
+      if (!no_plot && plot("teleop_figures.py " + out) != 0) return 2;
+      return t.ok ? 0 : 3;
     } else if (*merge_cmd) {
       const std::string out = out_dir.empty() ? merge_dirs.front() : out_dir;
       const size_t missing = handsim::mergeSweeps(merge_dirs, out);
