@@ -491,8 +491,8 @@ TeleopOutcome runTeleop(const TeleopConfig& cfg, const std::string& out_dir) {
     if (m.flagged() && first_messages.size() < 20) {
       std::string msg = "t = " + formatDouble(rec[fi].time_s) + " s:";
       for (const auto& x : m.messages) msg += " " + x + ";";
-      for (const auto& f : m.fingers)
-        for (const auto& x : f.messages) msg += " " + x + ";";
+      for (int k = 0; k < 3; ++k)
+        for (const auto& x : m.fingers[k].messages) msg += " " + std::string(barrettFingerName(kFingers[k])) + ": " + x + ";";
       if (first_messages.empty() || first_messages.back() != msg) first_messages.push_back(msg);
     }
     ++out.samples;

@@ -4,7 +4,7 @@
   teleop_figures.py TELEOP_DIR [--out DIR]
 
 teleop_paths.png   per finger (F1 <- index, F2 <- ring, F3 <- thumb), in the finger's
-                   plane of the hand frame H (radial distance from the palm axis, and z):
+                   plane of the hand frame H (along the open finger, and z_H):
                    the scaled human fingertip path, the mapped targets on the Barrett
                    fingertip path, and the reached (simulated) fingertip path (mm).
 teleop_joints.png  commanded vs reached proximal joint angles and the spread (deg) vs
@@ -58,13 +58,20 @@ def need(data, path, *cols):
 
 
 def radial(data, f, kind):
-    """Distance from the palm axis in the finger plane (mm): sqrt(x² + y²) with the finger
-    origin removed for F1/F2 (x = ±25 mm), and z (mm)."""
+    """In-plane coordinate along the finger's open direction (mm) and z (mm): the (x, y)
+    offset from the finger's spread axis (x = +25, -25, 0 mm for F1, F2, F3) projected on
+    the direction of the farthest mapped target (the open finger), so the path stays signed
+    when the tip passes over the spread axis."""
     x0 = {"f1": 0.025, "f2": -0.025, "f3": 0.0}[f]
+    tx = [x - x0 for x in data["%s_target_x_H_m" % f]]
+    ty = data["%s_target_y_H_m" % f]
+    k = max(range(len(tx)), key=lambda i: math.hypot(tx[i], ty[i]))
+    n = math.hypot(tx[k], ty[k]) or 1.0
+    ux, uy = tx[k] / n, ty[k] / n
     xs = data["%s_%s_x_H_m" % (f, kind)]
     ys = data["%s_%s_y_H_m" % (f, kind)]
     zs = data["%s_%s_z_H_m" % (f, kind)]
-    return [1e3 * math.hypot(x - x0, y) for x, y in zip(xs, ys)], [1e3 * z for z in zs]
+    return [1e3 * ((x - x0) * ux + y * uy) for x, y in zip(xs, ys)], [1e3 * z for z in zs]
 
 
 def main():
@@ -100,7 +107,7 @@ def main():
             else:
                 ax.plot(r, z, style, lw=1.2, label=label)
         ax.set_title(title + note)
-        ax.set_xlabel("distance from palm axis in finger plane (mm)")
+        ax.set_xlabel("along the open finger, from its spread axis (mm)")
         ax.set_ylabel("z_H (mm)")
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, lw=0.3)
