@@ -190,3 +190,35 @@ TEST(TendonGrasp, UniformSeedArmLosesTheMiddlePhalanx) {
 
 }  // namespace
 }  // namespace handsim
+
+namespace handsim {
+namespace {
+
+TEST(TendonGrasp, ThreeFingerEnvelopeBalancesAndClosure) {
+  TendonGraspSetup su;
+  su.urdf = kUrdf;
+  su.finger = envelopeFinger();
+  su.tension = TensionProfile::ramp(0, 20, 0, 0.3);
+  su.duration_s = 1.2;
+  su.sample_interval_s = 0.1;
+  const TendonGraspResult r = runTendonGrasp(su);
+  ASSERT_TRUE(r.ok) << r.reason;
+  ASSERT_EQ(r.fingers.size(), 3u);
+  const double scale = r.tension_N * su.finger.tendon_moment_arm_m.cwiseAbs().maxCoeff();
+  for (size_t k = 0; k < 3; ++k) {
+    EXPECT_LE((r.tendon_torque_Nm[k] + r.contact_torque_Nm[k]).cwiseAbs().maxCoeff(), kBalanceRelTol * scale) << k;
+    for (const PhalanxContact& pc : r.phalanges[k]) EXPECT_GT(pc.normal_force_N, 0) << r.fingers[k] << pc.phalanx;
+  }
+  // Theory: frictionless contacts on a cylinder have normals through its axis and
+  // perpendicular to it, so no contact resists a force along the axis (or a torque
+  // about it): never force closure.
+  EXPECT_FALSE(r.quality_frictionless.force_closure);
+  std::cout << "[ tendon ] 3 fingers: " << r.quality_frictionless.num_wrenches << " frictionless wrenches, closure "
+            << r.quality_frictionless.force_closure << " (" << r.quality_frictionless.degenerate_reason << ", rank "
+            << r.quality_frictionless.affine_rank << "); mu = " << su.grasp_mu << ": closure "
+            << r.quality_with_friction.force_closure << ", eps " << r.quality_with_friction.epsilon << ", volume "
+            << r.quality_with_friction.volume << " (" << r.quality_with_friction.degenerate_reason << ")\n";
+}
+
+}  // namespace
+}  // namespace handsim
