@@ -1,4 +1,4 @@
-// handsim command-line program: model, run, sweep, merge, grasp, teleop.
+// handsim command-line program: model, run, sweep, merge, grasp, teleop, tendon.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +9,7 @@
 #include "experiments/slurm.h"
 #include "experiments/sweep_driver.h"
 #include "experiments/teleop_driver.h"
+#include "experiments/tendon_grasp.h"
 #include "model/hand_model.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
@@ -81,6 +82,10 @@ int main(int argc, char** argv) {
   teleop_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
   teleop_cmd->add_flag("--no-plot", no_plot, "Skip the figures (plots/teleop_figures.py)");
 
+  auto* tendon_cmd = app.add_subcommand("tendon", "JAMIA envelope grasp under tendon tension: DIR/tendon_grasp.csv + .json");
+  tendon_cmd->add_option("CONFIG", config_path, "YAML tendon-grasp config")->required();
+  tendon_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
+
   CLI11_PARSE(app, argc, argv);
 
   auto defaultOut = [&]() {
@@ -136,6 +141,20 @@ int main(int argc, char** argv) {
                 << t.max_tip_error_at_frames_m << " m -> " << out << "\n";
       if (!no_plot && plot("teleop_figures.py " + out) != 0) return 2;
       return t.ok ? 0 : 3;
+    } else if (*tendon_cmd) {
+      const handsim::TendonGraspSetup su = handsim::loadTendonGraspConfig(config_path);
+      const std::string out = defaultOut();
+      const handsim::TendonGraspResult r = handsim::runTendonGrasp(su, out);
+      std::cout << "tendon: " << (r.ok ? "ok" : "failed (" + r.reason + ")") << " at t = " << r.t_end_s << " s, T = "
+                << r.tension_N << " N";
+      for (size_t k = 0; k < r.fingers.size(); ++k) {
+        std::cout << ", " << r.fingers[k] << " f =";
+        for (const auto& p : r.phalanges[k]) std::cout << " " << p.normal_force_N;
+        std::cout << " N";
+      }
+      std::cout << ", force closure " << (r.quality_with_friction.force_closure ? "yes" : "no") << " (mu "
+                << su.grasp_mu << ") -> " << out << "\n";
+      return r.ok ? 0 : 3;
     } else if (*merge_cmd) {
       const std::string out = out_dir.empty() ? merge_dirs.front() : out_dir;
       const size_t missing = handsim::mergeSweeps(merge_dirs, out);

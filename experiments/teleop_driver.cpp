@@ -15,6 +15,7 @@
 #include "control/computed_torque.h"
 #include "experiments/atomic_file.h"
 #include "experiments/csv_writer.h"
+#include "experiments/yaml_reader.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
 
@@ -27,91 +28,6 @@ namespace {
 
 constexpr double kDeg = M_PI / 180;
 constexpr double kMm = 1e-3;
-
-// Typed, located reads from one YAML file (messages: file:line: key: what).
-class Reader {
- public:
-  explicit Reader(std::string source) : source_(std::move(source)) {}
-  [[noreturn]] void fail(const YAML::Node& at, const std::string& key, const std::string& what) const {
-    std::ostringstream os;
-    os << source_;
-    if (at && at.Mark().line >= 0) os << ":" << at.Mark().line + 1;
-    os << ": " << key << ": " << what;
-    throw ConfigError(os.str());
-  }
-  void keys(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) const {
-    if (!n.IsMap()) fail(n, path.empty() ? "(top level)" : path, "expected a mapping of keys");
-    for (const auto& kv : n) {
-      const std::string k = kv.first.as<std::string>();
-      if (std::find(allowed.begin(), allowed.end(), k) != allowed.end()) continue;
-      std::string best;
-      int bd = 1 << 30;
-      for (const auto& a : allowed)
-        if (editDistance(k, a) < bd) bd = editDistance(k, a), best = a;
-      fail(kv.first, join(path, k), "unknown key; did you mean '" + best + "'?");
-    }
-  }
-  static std::string join(const std::string& p, const std::string& k) { return p.empty() ? k : p + "." + k; }
-  double num(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a number");
-    double v;
-    try {
-      v = n.as<double>();
-    } catch (const YAML::Exception&) {
-      fail(n, key, "expected a number, got '" + n.Scalar() + "'");
-    }
-    if (!std::isfinite(v)) fail(n, key, "expected a finite number");
-    return v;
-  }
-  void pos(const YAML::Node& p, const std::string& path, const std::string& k, double& out, double scale = 1) const {
-    if (!p[k]) return;
-    out = num(p[k], join(path, k)) * scale;
-    if (!(out > 0)) fail(p[k], join(path, k), "must be > 0");
-  }
-  void nonneg(const YAML::Node& p, const std::string& path, const std::string& k, double& out, double scale = 1) const {
-    if (!p[k]) return;
-    out = num(p[k], join(path, k)) * scale;
-    if (!(out >= 0)) fail(p[k], join(path, k), "must be >= 0");
-  }
-  void str(const YAML::Node& p, const std::string& path, const std::string& k, std::string& out) const {
-    if (!p[k]) return;
-    if (!p[k].IsScalar() || p[k].Scalar().empty()) fail(p[k], join(path, k), "expected a non-empty string");
-    out = p[k].Scalar();
-  }
-  void boolean(const YAML::Node& p, const std::string& path, const std::string& k, bool& out) const {
-    if (!p[k]) return;
-    try {
-      out = p[k].as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(p[k], join(path, k), "expected true or false");
-    }
-  }
-  void vec3(const YAML::Node& p, const std::string& path, const std::string& k, Vec3d& out, double scale) const {
-    if (!p[k]) return;
-    const YAML::Node n = p[k];
-    if (!n.IsSequence() || n.size() != 3) fail(n, join(path, k), "expected a list of 3 numbers");
-    for (int i = 0; i < 3; ++i) out[i] = num(n[i], join(path, k)) * scale;
-  }
-  void strings(const YAML::Node& p, const std::string& path, const std::string& k, std::vector<std::string>& out) const {
-    if (!p[k]) return;
-    if (!p[k].IsSequence()) fail(p[k], join(path, k), "expected a list of names");
-    out.clear();
-    for (const auto& e : p[k]) {
-      if (!e.IsScalar() || e.Scalar().empty()) fail(e, join(path, k), "expected a non-empty name");
-      out.push_back(e.Scalar());
-    }
-  }
-  std::string file(const YAML::Node& n, const std::string& key) const {
-    if (!n.IsScalar()) fail(n, key, "expected a file path");
-    fs::path f(n.Scalar());
-    if (f.is_relative()) f = fs::path(source_).parent_path() / f;
-    if (!fs::exists(f)) fail(n, key, "file not found: " + f.string() + " (relative paths are resolved against the config's folder)");
-    return fs::weakly_canonical(f).string();
-  }
-
- private:
-  std::string source_;
-};
 
 SimTK::Vec3 vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
 SimTK::Rotation rpy(const Vec3d& r) {
@@ -130,7 +46,7 @@ const char* kFingerKey[3] = {"f1", "f2", "f3"};
 TeleopConfig parseTeleopConfig(const YAML::Node& root, const std::string& source) {
   TeleopConfig c;
   c.source = source;
-  Reader r(source);
+  YamlReader r(source);
   r.keys(root, "", {"hand", "human_hand", "recording", "mapping", "reference", "controller", "object", "integrator",
                     "duration_s", "sample_interval_s"});
   const YAML::Node h = root["hand"];

@@ -12,6 +12,7 @@
 #include "contact/integrators.h"
 #include "experiments/atomic_file.h"
 #include "experiments/csv_writer.h"
+#include "experiments/yaml_reader.h"
 #include "model/urdf_loader.h"
 
 namespace fs = std::filesystem;
@@ -32,7 +33,81 @@ struct Sim {
   SimTK::Transform X_WO;
 };
 
+// A list of n numbers (× scale) into v.
+void numbers(const YamlReader& r, const YAML::Node& p, const std::string& path, const std::string& k, int n,
+             Eigen::VectorXd& v, double scale) {
+  if (!p[k]) return;
+  const YAML::Node l = p[k];
+  if (!l.IsSequence() || static_cast<int>(l.size()) != n)
+    r.fail(l, YamlReader::join(path, k), "expected a list of " + std::to_string(n) + " numbers (one per phalanx)");
+  v.resize(n);
+  for (int i = 0; i < n; ++i) v[i] = r.num(l[i], YamlReader::join(path, k)) * scale;
+}
+
 }  // namespace
+
+TendonGraspSetup parseTendonGraspConfig(const YAML::Node& root, const std::string& source) {
+  constexpr double kMm = 1e-3;
+  TendonGraspSetup s;
+  s.finger.tendon_moment_arm_m = Eigen::Vector3d(0.025, 0.010, 0.004);
+  YamlReader r(source);
+  r.keys(root, "", {"hand", "fingers", "tendon", "cylinder", "contact", "grasp_mu", "duration_s", "sample_interval_s",
+                    "accuracy"});
+  const YAML::Node h = root["hand"];
+  if (!h) r.fail(root, "hand", "required");
+  r.keys(h, "hand", {"urdf"});
+  if (!h["urdf"]) r.fail(h, "hand.urdf", "required: a file path");
+  s.urdf = r.file(h["urdf"], "hand.urdf");
+  r.strings(root, "", "fingers", s.fingers);
+  for (const std::string& f : s.fingers)
+    if (f != "index" && f != "middle" && f != "ring") r.fail(root["fingers"], "fingers", "'" + f + "' is not one of: index, middle, ring");
+  if (const YAML::Node t = root["tendon"]) {
+    r.keys(t, "tendon", {"moment_arms_mm", "spring_stiffness_Nm_per_rad", "tension_N"});
+    numbers(r, t, "tendon", "moment_arms_mm", 3, s.finger.tendon_moment_arm_m, kMm);
+    numbers(r, t, "tendon", "spring_stiffness_Nm_per_rad", 3, s.finger.spring_stiffness_Nm_per_rad, 1);
+    for (int j = 0; j < 3; ++j)
+      if (s.finger.spring_stiffness_Nm_per_rad[j] < 0)
+        r.fail(t["spring_stiffness_Nm_per_rad"], "tendon.spring_stiffness_Nm_per_rad", "must be >= 0");
+    if (const YAML::Node p = t["tension_N"]) {
+      r.keys(p, "tendon.tension_N", {"from", "to", "start_s", "ramp_s"});
+      if (p["from"]) s.tension.start_N = r.num(p["from"], "tendon.tension_N.from");
+      if (p["to"]) s.tension.end_N = r.num(p["to"], "tendon.tension_N.to");
+      if (p["start_s"]) s.tension.t_start_s = r.num(p["start_s"], "tendon.tension_N.start_s");
+      r.nonneg(p, "tendon.tension_N", "ramp_s", s.tension.ramp_s);
+    }
+  }
+  if (const YAML::Node c = root["cylinder"]) {
+    r.keys(c, "cylinder", {"radius_mm", "length_mm", "along_mm", "gap_mm"});
+    r.pos(c, "cylinder", "radius_mm", s.cylinder_radius_m, kMm);
+    r.pos(c, "cylinder", "length_mm", s.cylinder_length_m, kMm);
+    r.pos(c, "cylinder", "along_mm", s.cylinder_along_m, kMm);
+    r.nonneg(c, "cylinder", "gap_mm", s.gap_m, kMm);
+  }
+  if (const YAML::Node c = root["contact"]) {
+    r.keys(c, "contact", {"spacing_mm", "sphere_radius_mm", "stiffness_N_per_m", "damping_N_s_per_m"});
+    r.pos(c, "contact", "spacing_mm", s.point_spacing_m, kMm);
+    r.pos(c, "contact", "sphere_radius_mm", s.sphere_radius_m, kMm);
+    r.pos(c, "contact", "stiffness_N_per_m", s.stiffness_N_per_m);
+    r.nonneg(c, "contact", "damping_N_s_per_m", s.damping_N_s_per_m);
+  }
+  r.nonneg(root, "", "grasp_mu", s.grasp_mu);
+  r.pos(root, "", "duration_s", s.duration_s);
+  r.pos(root, "", "sample_interval_s", s.sample_interval_s);
+  r.pos(root, "", "accuracy", s.accuracy);
+  return s;
+}
+
+TendonGraspSetup loadTendonGraspConfig(const std::string& path) {
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(path);
+  } catch (const YAML::BadFile&) {
+    throw ConfigError(path + ": cannot read the file");
+  } catch (const YAML::Exception& e) {
+    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
+  }
+  return parseTendonGraspConfig(root, path);
+}
 
 TendonGraspResult runTendonGrasp(const TendonGraspSetup& su, const std::string& out_dir) {
   const HandDescription desc = loadUrdfFile(su.urdf);

@@ -15,6 +15,7 @@
 
 #include "contact/grasp_wrench_space.h"
 #include "control/tendon_actuation.h"
+#include "experiments/config.h"
 
 namespace handsim {
 
@@ -63,6 +64,12 @@ struct TendonGraspResult {
   GwsResult quality_frictionless, quality_with_friction;         ///< evaluateGrasp of the final contacts
   int contact_points = 0, samples = 0;
 };
+
+/// Reads a tendon-grasp config (`handsim tendon CONFIG`; schema and defaults:
+/// experiments/configs/jamia_envelope_grasp.yaml, mm and N in the file). Throws
+/// ConfigError "file:line: key: what" on unknown keys, bad values, a missing file.
+TendonGraspSetup loadTendonGraspConfig(const std::string& path);
+TendonGraspSetup parseTendonGraspConfig(const YAML::Node& root, const std::string& source);
 
 /// Builds the hand, tendons, cylinder and contacts, simulates with CVODE (contact
 /// events), and when out_dir is not empty writes tendon_grasp.csv (per sample:

@@ -222,3 +222,34 @@ TEST(TendonGrasp, ThreeFingerEnvelopeBalancesAndClosure) {
 
 }  // namespace
 }  // namespace handsim
+
+namespace handsim {
+namespace {
+
+TEST(TendonGraspConfig, ShippedConfigParsesAndBadKeysNameFileLineKey) {
+  const std::string cfg = std::string(HANDSIM_SOURCE_DIR) + "/experiments/configs/jamia_envelope_grasp.yaml";
+  const TendonGraspSetup su = loadTendonGraspConfig(cfg);
+  EXPECT_DOUBLE_EQ(su.finger.tendon_moment_arm_m[0], 0.025);
+  EXPECT_DOUBLE_EQ(su.tension.end_N, 20);
+  EXPECT_EQ(su.fingers.size(), 3u);
+  auto err = [&](const std::string& text) {
+    try {
+      parseTendonGraspConfig(YAML::Load(text), cfg);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string hand = "hand:\n  urdf: ../../model/hands/jamia_hand.urdf\n";
+  std::string e = err(hand + "cylinder:\n  radius: 3\n");
+  EXPECT_NE(e.find("jamia_envelope_grasp.yaml:4: cylinder.radius: unknown key; did you mean 'radius_mm'"), std::string::npos) << e;
+  e = err(hand + "tendon:\n  moment_arms_mm: [1, 2]\n");
+  EXPECT_NE(e.find(":4: tendon.moment_arms_mm: expected a list of 3 numbers"), std::string::npos) << e;
+  e = err(hand + "fingers: [index, pinky]\n");
+  EXPECT_NE(e.find(":3: fingers: 'pinky' is not one of"), std::string::npos) << e;
+  e = err(hand + "tendon:\n  tension_N: {from: 0, to: 5, ramp_s: -1}\n");
+  EXPECT_NE(e.find("tendon.tension_N.ramp_s: must be >= 0"), std::string::npos) << e;
+}
+
+}  // namespace
+}  // namespace handsim
