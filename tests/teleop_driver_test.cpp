@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -123,6 +124,11 @@ TEST(TeleopDriver, ExampleTracksTheMappedTargets) {
   double qmax = 0;
   for (const auto& r : csv.rows) qmax = std::max(qmax, r[csv.col("f1_proximal_rad")]);
   EXPECT_GT(qmax, 30 * M_PI / 180);
+  // the figures script reads this folder
+  const std::string cmd = "/usr/bin/python3 " + std::string(HANDSIM_SOURCE_DIR) + "/plots/teleop_figures.py " + out + " > /dev/null";
+  ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+  EXPECT_TRUE(fs::exists(fs::path(out) / "teleop_paths.png"));
+  EXPECT_TRUE(fs::exists(fs::path(out) / "teleop_joints.png"));
 }
 
 TEST(TeleopDriver, OutOfRangeFramesAreFlaggedNeverNaN) {
