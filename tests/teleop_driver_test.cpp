@@ -131,6 +131,29 @@ TEST(TeleopDriver, ExampleTracksTheMappedTargets) {
   EXPECT_TRUE(fs::exists(fs::path(out) / "teleop_joints.png"));
 }
 
+TEST(TeleopDriver, ObjectStopsTheFingersAndFeedsBackForce) {
+  // a fixed sphere (r = 30 mm) above the palm, in the way of the closing fingertips
+  YAML::Node root = shortened(2.0);
+  root["object"]["shape"] = "sphere";
+  root["object"]["position_mm"] = std::vector<double>{0, 0, 110};
+  root["object"]["radius_mm"] = 30;
+  root["object"]["contact_links"] = std::vector<std::string>{"f1_link3", "f2_link3", "f3_link3"};
+  const std::string out = tempDir("object");
+  const TeleopOutcome oc = runTeleop(parseTeleopConfig(root, kConfig), out);
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  const Csv csv = readCsv((fs::path(out) / "teleop.csv").string());
+  double lag = 0;
+  for (const auto& r : csv.rows) {
+    lag = std::max(lag, r[csv.col("f1_proximal_cmd_rad")] - r[csv.col("f1_proximal_rad")]);
+    for (double v : r) ASSERT_TRUE(std::isfinite(v));
+  }
+  // the sphere holds F1 back by more than 10°, and in the hold phase (t = 2 s, the
+  // reference at rest) its distal joint pushes on the sphere: F > 0.3 N, where the
+  // free hand's transmission torque only carries the distal link's weight (F < 0 here)
+  EXPECT_GT(lag, 10 * M_PI / 180);
+  EXPECT_GT(csv.rows.back()[csv.col("f1_feedback_force_N")], 0.3);
+}
+
 TEST(TeleopDriver, OutOfRangeFramesAreFlaggedNeverNaN) {
   const std::string dir = tempDir("range_rec");
   fs::create_directories(dir);
