@@ -22,7 +22,10 @@ namespace handsim {
 struct TendonGraspSetup {
   std::string urdf;                              ///< jamia_hand.urdf (absolute path)
   std::vector<std::string> fingers{"index", "middle", "ring"};  ///< tendon-driven fingers touching the cylinder
-  TendonFinger finger = jamiaFinger();           ///< K, b, lengths of each driven finger
+  /// K, b, lengths of each driven finger. Default jamiaFinger(): the seed's uniform
+  /// 8 mm arm, with which the middle phalanx loses contact (f2 < 0); the shipped
+  /// config and the tests use b = 25 / 10 / 4 mm so all three phalanges press.
+  TendonFinger finger = jamiaFinger();
   TensionProfile tension = TensionProfile::ramp(0, 20, 0, 0.5);
   double cylinder_radius_m = 0.020;
   double cylinder_length_m = 0.090;              ///< along x_W (the joint axes), centred at x = 0
