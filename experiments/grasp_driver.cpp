@@ -14,7 +14,7 @@
 #include "contact/integrators.h"
 #include "contact/link_contact_points.h"
 #include "experiments/atomic_file.h"
-#include "experiments/config_reader.h"
+#include "experiments/yaml_reader.h"
 #include "experiments/csv_writer.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
@@ -29,44 +29,7 @@ namespace {
 constexpr double kDeg = M_PI / 180;
 constexpr double kMm = 1e-3;
 
-// The shared located reader (experiments/config_reader.h), with the optional
-// out-parameter style this parser uses: a key that is absent leaves `out` as is.
-class Reader : public ConfigReader {
- public:
-  using ConfigReader::ConfigReader;
-  void keys(const YAML::Node& n, const std::string& path, const std::vector<std::string>& allowed) const {
-    checkKeys(n, path, allowed);
-  }
-  double num(const YAML::Node& n, const std::string& key) const { return number(n, key); }
-  void num(const YAML::Node& p, const std::string& path, const std::string& k, double& out, double scale = 1) const {
-    if (p[k]) out = number(p[k], join(path, k)) * scale;
-  }
-  void pos(const YAML::Node& p, const std::string& path, const std::string& k, double& out, double scale = 1) const {
-    if (p[k]) out = positive(p, path, k, 0) * scale;
-  }
-  void nonneg(const YAML::Node& p, const std::string& path, const std::string& k, double& out, double scale = 1) const {
-    if (p[k]) out = nonNegative(p, path, k, 0) * scale;
-  }
-  void str(const YAML::Node& p, const std::string& path, const std::string& k, std::string& out) const {
-    if (!p[k]) return;
-    out = string(p, path, k, "");
-    if (out.empty()) fail(p[k], join(path, k), "expected a non-empty string");
-  }
-  void boolean(const YAML::Node& p, const std::string& path, const std::string& k, bool& out) const {
-    out = ConfigReader::boolean(p, path, k, out);
-  }
-  void vec3(const YAML::Node& p, const std::string& path, const std::string& k, Vec3d& out, double scale) const {
-    out = ConfigReader::vec3(p, path, k, out, scale);
-  }
-  void perJoint(const YAML::Node& p, const std::string& path, const std::string& k, std::map<std::string, double>& out,
-                double scale) const {
-    if (p[k]) out = numberMap(p, path, k, scale);
-  }
-  void strings(const YAML::Node& p, const std::string& path, const std::string& k, std::vector<std::string>& out) const {
-    if (p[k]) out = ConfigReader::strings(p, path, k);
-  }
-  std::string file(const YAML::Node& n, const std::string& key) const { return resolveFile(n, key); }
-};
+using Reader = YamlReader;
 
 SimTK::Vec3 vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
 SimTK::Rotation rpy(const Vec3d& r) {
