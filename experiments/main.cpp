@@ -84,7 +84,9 @@ int main(int argc, char** argv) {
     if (*model_cmd) {
       handsim::ModelOptions opt;
       opt.enforce_mimic = !uncoupled;
-      handsim::HandModel model(handsim::loadUrdfFile(urdf_path), opt);
+      const handsim::HandDescription desc = handsim::loadUrdfFile(urdf_path);
+      for (const std::string& w : desc.warnings) std::cerr << "handsim: warning: " << w << "\n";
+      handsim::HandModel model(desc, opt);
       model.finalize();
       std::cout << model.summaryJson() << "\n";
     } else if (*run_cmd) {

@@ -22,6 +22,7 @@ struct CollisionShape {
   double radius_m = 0;              ///< sphere / cylinder radius
   double length_m = 0;              ///< cylinder length along z_G
   std::string mesh_filename;        ///< as written in the URDF (may be package://)
+  std::string mesh_path;            ///< the mesh file it resolved to (see urdf_loader.h)
 };
 
 struct LinkSpec {
@@ -61,6 +62,9 @@ struct HandDescription {
   std::string root_link;
   std::vector<LinkSpec> links;
   std::vector<JointSpec> joints;    ///< parents before children (tree order)
+  /// What the loader accepted but dropped (e.g. an unresolvable mesh), one line each,
+  /// naming the link/joint and element.
+  std::vector<std::string> warnings;
 
   /// Index of a link / joint by name, or -1.
   int findLink(const std::string& name) const;

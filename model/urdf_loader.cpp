@@ -5,6 +5,8 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -72,7 +74,34 @@ std::string num(double v) {
   return os.str();
 }
 
-LinkSpec convertLink(const urdf::Link& link, const std::string& source) {
+// The file a URDF mesh filename points at, or "" if it cannot be found.
+std::string resolveMesh(const std::string& filename, const std::string& base_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string pkg_prefix = "package://", file_prefix = "file://";
+  if (filename.rfind(pkg_prefix, 0) == 0) {
+    const std::string rest = filename.substr(pkg_prefix.size());
+    const size_t slash = rest.find('/');
+    if (slash == std::string::npos) return "";
+    const std::string pkg = rest.substr(0, slash), rel = rest.substr(slash + 1);
+    const char* env = std::getenv("ROS_PACKAGE_PATH");
+    std::stringstream dirs(env ? env : "");
+    for (std::string dir; std::getline(dirs, dir, ':');) {
+      if (dir.empty()) continue;
+      // a directory holding the package, or the package directory itself
+      if (fs::is_regular_file(fs::path(dir) / pkg / rel, ec)) return (fs::path(dir) / pkg / rel).string();
+      if (fs::path(dir).filename() == pkg && fs::is_regular_file(fs::path(dir) / rel, ec))
+        return (fs::path(dir) / rel).string();
+    }
+    return "";
+  }
+  fs::path p = filename.rfind(file_prefix, 0) == 0 ? fs::path(filename.substr(file_prefix.size())) : fs::path(filename);
+  if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
+  return fs::is_regular_file(p, ec) ? p.string() : "";
+}
+
+LinkSpec convertLink(const urdf::Link& link, const std::string& source, const std::string& base_dir,
+                     std::vector<std::string>& warnings) {
   LinkSpec out;
   out.name = link.name;
   if (link.inertial) {
@@ -135,7 +164,14 @@ LinkSpec convertLink(const urdf::Link& link, const std::string& source) {
       case urdf::Geometry::MESH:
         s.kind = CollisionShape::Kind::Mesh;
         s.mesh_filename = static_cast<const urdf::Mesh&>(*col->geometry).filename;
+        s.mesh_path = resolveMesh(s.mesh_filename, base_dir);
         break;
+    }
+    // an unresolvable mesh: skipped (kinematics and dynamics do not need it)
+    if (s.kind == CollisionShape::Kind::Mesh && s.mesh_path.empty()) {
+      warnings.push_back(source + ": link '" + link.name + "' <collision><mesh filename='" + s.mesh_filename +
+                         "'>: file not found, collision geometry skipped");
+      continue;
     }
     out.collisions.push_back(s);
   }
@@ -196,7 +232,7 @@ JointSpec convertJoint(const urdf::Joint& j, const std::string& source) {
 
 }  // namespace
 
-HandDescription parseUrdfString(const std::string& xml, const std::string& source) {
+HandDescription parseUrdfString(const std::string& xml, const std::string& source, const std::string& base_dir) {
   urdf::ModelInterfaceSharedPtr model;
   {
     std::lock_guard<std::mutex> lock(g_parse_mutex);
@@ -222,7 +258,7 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
 
   // Links and joints in tree order (parents first), depth-first from the root.
   std::function<void(const urdf::Link&)> visit = [&](const urdf::Link& link) {
-    desc.links.push_back(convertLink(link, source));
+    desc.links.push_back(convertLink(link, source, base_dir, desc.warnings));
     for (const auto& j : link.child_joints) {
       desc.joints.push_back(convertJoint(*j, source));
       const auto child = model->getLink(j->child_link_name);
@@ -272,7 +308,7 @@ HandDescription loadUrdfFile(const std::string& path) {
   if (!in) throw ModelError(path + ": cannot open URDF file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parseUrdfString(ss.str(), path);
+  return parseUrdfString(ss.str(), path, std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace handsim
