@@ -377,15 +377,29 @@ Config parseConfig(const YAML::Node& root, const std::string& source) {
     m.transition_velocity_m_per_s = r.positive(cm, p, "transition_velocity_m_per_s", m.transition_velocity_m_per_s);
   }
   if (const YAML::Node ig = root["integrator"]) {
-    r.checkKeys(ig, "integrator", {"name", "accuracy"});
+    r.checkKeys(ig, "integrator", {"name", "accuracy", "max_steps", "min_step_s"});
     c.integrator.name = r.choice(ig, "integrator", "name", c.integrator.name, {"cvode", "cpodes", "rk-merson"});
     c.integrator.accuracy = r.positive(ig, "integrator", "accuracy", c.integrator.accuracy);
     if (c.integrator.accuracy >= 1) r.fail(ig["accuracy"], "integrator.accuracy", "must be < 1");
+    const double max_steps = r.positive(ig, "integrator", "max_steps", static_cast<double>(c.integrator.max_steps));
+    if (max_steps != std::floor(max_steps) || max_steps > 1e15)
+      r.fail(ig["max_steps"], "integrator.max_steps", "must be a positive integer");
+    c.integrator.max_steps = static_cast<long>(max_steps);
+    c.integrator.min_step_s = r.positive(ig, "integrator", "min_step_s", c.integrator.min_step_s);
   }
   c.duration_s = r.positive(root, "", "duration_s", c.duration_s);
   c.sample_interval_s = r.positive(root, "", "sample_interval_s", c.sample_interval_s);
   if (c.sample_interval_s > c.duration_s)
     r.fail(root["sample_interval_s"], "sample_interval_s", "is longer than duration_s");
+  // samples = duration / interval + 1; output ~ samples x (1 + 2 moving joints) x 20 B at least
+  const double samples = c.duration_s / c.sample_interval_s + 1;
+  if (samples > kMaxSamplesPerRun) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "duration_s / sample_interval_s asks for " << samples << " samples (estimated trajectory.csv >= "
+       << samples * 3 * 20 / 1e9 << " GB); at most " << kMaxSamplesPerRun << " samples per run";
+    r.fail(root["sample_interval_s"] ? root["sample_interval_s"] : root["duration_s"], "sample_interval_s", os.str());
+  }
   if (const YAML::Node o = root["output"]) {
     r.checkKeys(o, "output", {"plots"});
     c.output.plots = r.boolean(o, "output", "plots", true);
@@ -483,7 +497,8 @@ std::string configToJson(const Config& c) {
   const ContactModelConfig& cm = c.contact_model;
   j["contact_model"] = {{"law", cm.law}, {"hc_exponent", cm.hc_exponent}, {"hc_c_s_per_m", cm.hc_c_s_per_m},
                         {"friction", cm.friction}, {"transition_velocity_m_per_s", cm.transition_velocity_m_per_s}};
-  j["integrator"] = {{"name", c.integrator.name}, {"accuracy", c.integrator.accuracy}};
+  j["integrator"] = {{"name", c.integrator.name}, {"accuracy", c.integrator.accuracy},
+                     {"max_steps", c.integrator.max_steps}, {"min_step_s", c.integrator.min_step_s}};
   j["duration_s"] = c.duration_s;
   j["sample_interval_s"] = c.sample_interval_s;
   j["output"] = {{"plots", c.output.plots}};

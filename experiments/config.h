@@ -93,7 +93,13 @@ struct ContactPointConfig {
 struct IntegratorConfig {
   std::string name = "cvode";       ///< cvode | cpodes | rk-merson
   double accuracy = 1e-6;
+  long max_steps = 20000000;        ///< internal steps before the run fails ("more than max_steps")
+  double min_step_s = 1e-14;        ///< a step below this is a step-size collapse: the run fails
 };
+
+/// Most samples one run may write (duration_s / sample_interval_s + 1); above it
+/// the config is refused with the estimated trajectory size.
+constexpr double kMaxSamplesPerRun = 1e7;
 
 struct OutputConfig {
   bool plots = true;

@@ -348,7 +348,20 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
                              has_ctrl ? qfv : std::vector<double>{});
   std::vector<double> row(header.size()), err, qa, tip_err, fn;
   SimTK::Vec3 p_des(NAN);
+  // the last sampled state with finite q, u: meta.json's last_good_state if the run fails
+  double last_good_t = NAN;
+  std::vector<double> last_good_q, last_good_u;
   auto onSample = [&](const SimTK::State& s) {
+    bool finite = true;
+    for (int j : ex->moving)
+      finite = finite && std::isfinite(s.getQ()[joints[j].q_index]) && std::isfinite(s.getU()[joints[j].q_index]);
+    if (finite) {
+      last_good_t = s.getTime();
+      last_good_q.clear();
+      last_good_u.clear();
+      for (int j : ex->moving) last_good_q.push_back(s.getQ()[joints[j].q_index]);
+      for (int j : ex->moving) last_good_u.push_back(s.getU()[joints[j].q_index]);
+    }
     size_t c = 0;
     row[c++] = s.getTime();
     for (int j : ex->moving) row[c++] = s.getQ()[joints[j].q_index];
@@ -393,6 +406,8 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   so.accuracy = cfg.integrator.accuracy;
   so.t_final_s = cfg.duration_s;
   so.sample_dt_s = cfg.sample_interval_s;
+  so.max_steps = cfg.integrator.max_steps;
+  so.min_step_s = cfg.integrator.min_step_s;
   if (ex->contacts) so.events = ex->contacts->eventFunctions();
   SimulationResult sim;
   try {
@@ -425,6 +440,21 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   meta["trajectory"] = fs::path(traj).filename().string();
   meta["trajectory_complete"] = out.ok;
   meta["samples"] = csv.rows();
+  if (!out.ok) {
+    // q, u by joint name at the last sample written (null if none was finite)
+    ordered_json lg;
+    if (std::isfinite(last_good_t)) {
+      lg["time_s"] = last_good_t;
+      ordered_json q, u;
+      for (size_t i = 0; i < ex->moving.size(); ++i) {
+        q[joints[ex->moving[i]].name] = last_good_q[i];
+        u[joints[ex->moving[i]].name] = last_good_u[i];
+      }
+      lg["q_rad"] = q;
+      lg["u_rad_per_s"] = u;
+    }
+    meta["last_good_state"] = lg;
+  }
   ordered_json st;
   st["name"] = cfg.integrator.name;
   st["accuracy"] = cfg.integrator.accuracy;

@@ -250,6 +250,19 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
                                                                  : handler.messages));
   }
 
+  // urdfdom links hold their children by shared_ptr: a joint whose parent is its own
+  // child makes a cycle that would never be freed. Break all links on the way out.
+  struct TreeReleaser {
+    urdf::ModelInterfaceSharedPtr& m;
+    ~TreeReleaser() {
+      for (auto& [name, l] : m->links_) {
+        l->child_links.clear();
+        l->child_joints.clear();
+        l->parent_joint.reset();
+      }
+    }
+  } releaser{model};
+
   HandDescription desc;
   desc.name = model->getName();
   desc.source = source;
@@ -267,6 +280,16 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
     }
   };
   visit(*model->getRoot());
+  // every link hangs from the root (a joint loop, e.g. parent == child, leaves some out)
+  if (desc.links.size() != model->links_.size()) {
+    for (const auto& [name, l] : model->links_) {
+      if (desc.findLink(name) >= 0) continue;
+      std::string via;
+      if (const auto pj = l->parent_joint) via = " (its parent joint '" + pj->name + "' has parent link '" + pj->parent_link_name + "')";
+      fail(source, "link '" + name + "' is not connected to the root link '" + desc.root_link + "'" + via +
+                       ": joints must form a tree");
+    }
+  }
 
   // Mimic: leader must exist and be movable; no cycles.
   for (const auto& j : desc.joints) {

@@ -135,3 +135,13 @@ TEST(Config, EditDistance) {
   EXPECT_EQ(editDistance("", "abc"), 3);
   EXPECT_EQ(editDistance("same", "same"), 0);
 }
+
+TEST(Config, AbsurdSampleCountIsRefusedWithTheEstimatedSize) {
+  // 1e12 samples: refused at parse time, so nothing is written (see experiments_run_test)
+  const std::string e = errorOf(kHand + "duration_s: 1000\nsample_interval_s: 1.0e-9\n");
+  EXPECT_NE(e.find("sample_interval_s"), std::string::npos) << e;
+  EXPECT_NE(e.find("1e+12 samples"), std::string::npos) << e;
+  EXPECT_NE(e.find("GB"), std::string::npos) << e;
+  // just under the limit is accepted
+  EXPECT_EQ(errorOf(kHand + "duration_s: 1\nsample_interval_s: 1.0e-6\n"), "");
+}

@@ -200,3 +200,33 @@ TEST(ExperimentsRun, CliReportsConfigErrorsWithFileLineAndKey) {
   EXPECT_NE(r.out.find("did you mean 'controller'"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir + "/out"));
 }
+
+TEST(ExperimentsRun, SameConfigTwiceGivesByteIdenticalOutputs) {
+  // trajectory.csv byte for byte; meta.json differs only in wall_time_s
+  const std::string dir = test::freshDir("cfg");
+  const std::string cfg = test::writeText(
+      dir + "/twice.yaml", "hand:\n  urdf: " + test::urdf("planar_finger.urdf") +
+                               "\ninitial:\n  q_deg: {j1: 45, j2: 60}\ncontroller:\n  kind: joint_ct\n"
+                               "  omega_n_rad_per_s: 30\n  targets_deg: {j1: 15, j2: 30}\n"
+                               "duration_s: 0.1\nsample_interval_s: 0.001\noutput: {plots: false}\n");
+  for (const char* out : {"/a", "/b"}) {
+    const test::CliResult r = test::runCli("run " + cfg + " --out " + dir + out);
+    ASSERT_EQ(r.status, 0) << r.out;
+  }
+  EXPECT_EQ(test::slurp(dir + "/a/trajectory.csv"), test::slurp(dir + "/b/trajectory.csv"));
+  auto a = nlohmann::json::parse(test::slurp(dir + "/a/meta.json"));
+  auto b = nlohmann::json::parse(test::slurp(dir + "/b/meta.json"));
+  a.erase("wall_time_s");
+  b.erase("wall_time_s");
+  EXPECT_EQ(a.dump(), b.dump());
+}
+
+TEST(ExperimentsRun, AbsurdSampleCountIsRefusedBeforeWriting) {
+  const std::string dir = test::freshDir("cfg");
+  const std::string cfg = test::writeText(dir + "/huge.yaml", "hand:\n  urdf: " + test::urdf("planar_finger.urdf") +
+                                                                  "\nduration_s: 1.0e6\nsample_interval_s: 1.0e-6\n");
+  const test::CliResult r = test::runCli("run " + cfg + " --out " + dir + "/out");
+  EXPECT_EQ(r.status, 1) << r.out;
+  EXPECT_NE(r.out.find("estimated trajectory.csv"), std::string::npos) << r.out;
+  EXPECT_FALSE(fs::exists(dir + "/out"));
+}

@@ -139,3 +139,17 @@ TEST(UrdfQuirks, NegativeEffortIsRejectedNamingTheJoint) {
 
 }  // namespace
 }  // namespace handsim
+
+namespace handsim {
+namespace {
+
+// Regression (fuzz_urdf): urdfdom accepts a joint whose parent is its own child; the
+// link then hung from nothing and was silently dropped (and its memory leaked).
+TEST(UrdfQuirks, JointLoopIsRejectedNamingTheLinkAndJoint) {
+  const std::string msg = rejection("joint_loop.urdf");
+  EXPECT_NE(msg.find("link 'link2' is not connected to the root link 'base'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("'j2'"), std::string::npos) << msg;
+}
+
+}  // namespace
+}  // namespace handsim

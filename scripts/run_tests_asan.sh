@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Builds the `asan` preset (ASan + UBSan, RelWithDebInfo, build-asan/) and runs the
+# whole test suite under it. Any sanitizer finding fails the test that hit it
+# (UBSan: -fno-sanitize-recover, halt_on_error). Suppressions: only third-party
+# code, listed with the reason in scripts/sanitizer/*.supp.
+# Excluded: `plots` (Python/matplotlib only, no handsim code runs under the
+# sanitizers there; the Release run covers it).
+set -euo pipefail
+cd "$(dirname "$0")/.."
+bash scripts/setup.sh
+supp=$(pwd)/scripts/sanitizer
+export ASAN_OPTIONS="detect_leaks=1:abort_on_error=0:halt_on_error=1:detect_stack_use_after_return=0:suppressions=$supp/asan.supp"
+export LSAN_OPTIONS="suppressions=$supp/lsan.supp:print_suppressions=0"
+export UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1:suppressions=$supp/ubsan.supp"
+start=$(date +%s)
+cmake --preset asan
+cmake --build --preset asan -j"$(nproc)"
+cd build-asan && ctest --output-on-failure -j"$(nproc)" -E '^plots$'
+echo "run_tests_asan: $(( $(date +%s) - start )) s"
