@@ -6,6 +6,7 @@
 #include <Eigen/Dense>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -72,6 +73,53 @@ std::string num(double v) {
   os.precision(17);
   os << v;
   return os.str();
+}
+
+// XML attribute-value normalisation (XML 1.0 sec. 3.3.3, as for tokenized types):
+// tabs and line breaks become spaces, leading/trailing spaces go. xacro output
+// splits long values over lines; urdfdom's number parser rejects any of that.
+std::string normaliseAttributeValues(const std::string& xml) {
+  std::string out;
+  out.reserve(xml.size());
+  size_t i = 0;
+  auto copyThrough = [&](const char* end) {  // copy up to and including `end`
+    const size_t e = xml.find(end, i);
+    const size_t stop = e == std::string::npos ? xml.size() : e + std::strlen(end);
+    out.append(xml, i, stop - i);
+    i = stop;
+  };
+  while (i < xml.size()) {
+    if (xml.compare(i, 4, "<!--") == 0) copyThrough("-->");
+    else if (xml.compare(i, 9, "<![CDATA[") == 0) copyThrough("]]>");
+    else if (xml.compare(i, 2, "<?") == 0) copyThrough("?>");
+    else if (xml[i] == '<') {
+      // a tag: normalise each quoted value up to the closing '>'
+      while (i < xml.size() && xml[i] != '>') {
+        const char c = xml[i];
+        if (c != '"' && c != '\'') {
+          out += c;
+          ++i;
+          continue;
+        }
+        const size_t close = xml.find(c, i + 1);
+        if (close == std::string::npos) break;  // malformed: left to the XML parser
+        std::string v = xml.substr(i + 1, close - i - 1);
+        for (char& ch : v)
+          if (ch == '\t' || ch == '\n' || ch == '\r') ch = ' ';
+        const size_t b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
+        v = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+        out += c;
+        out += v;
+        out += c;
+        i = close + 1;
+      }
+      if (i < xml.size()) out += xml[i++];
+    } else {
+      out += xml[i++];
+    }
+  }
+  if (i < xml.size()) out.append(xml, i, std::string::npos);
+  return out;
 }
 
 // The file a URDF mesh filename points at, or "" if it cannot be found.
@@ -239,7 +287,7 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
     CapturingHandler handler;
     console_bridge::useOutputHandler(&handler);
     try {
-      model = urdf::parseURDF(xml);
+      model = urdf::parseURDF(normaliseAttributeValues(xml));
     } catch (const std::exception& e) {
       console_bridge::restorePreviousOutputHandler();
       fail(source, std::string("invalid URDF: ") + e.what());

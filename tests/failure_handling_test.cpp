@@ -3,7 +3,8 @@
 // trajectory.partial.csv; a sweep goes on with its other runs.
 //
 // Triggers (both deterministic):
-//  - gravity 1e300: the state overflows to Inf/NaN in the first step (t_end = 0);
+//  - gravity 1e300: the first trial step overflows (Simbody throws on a NaN in the
+//    articulated inertias at t ~ 3e-15 s): the run fails before its second sample;
 //  - integrator.max_steps: rk-merson on a falling planar finger takes hundreds of
 //    steps per simulated second (error control), so max_steps: 40 stops it mid-run.
 #include <gtest/gtest.h>
@@ -58,11 +59,11 @@ TEST(FailureHandling, AbsurdGravityFailsAtOnceWithTheInitialStateAsLastGood) {
   const std::string cfg = fallingFinger(dir, "-1.0e300", "{name: rk-merson}");
   const RunOutcome oc = runExperiment(loadConfig(cfg), dir + "/out");
   EXPECT_EQ(oc.status, "failed");
-  EXPECT_EQ(oc.t_end_s, 0.0);
-  EXPECT_NE(oc.reason.find("non-finite"), std::string::npos) << oc.reason;
+  EXPECT_LT(oc.t_end_s, 0.01);
+  EXPECT_NE(oc.reason.find("NaN"), std::string::npos) << oc.reason;
   const auto meta = nlohmann::json::parse(test::slurp(dir + "/out/meta.json"));
   EXPECT_EQ(meta["status"], "failed");
-  EXPECT_EQ(meta["t_end_s"], 0.0);
+  EXPECT_EQ(meta["t_end_s"].get<double>(), oc.t_end_s);
   EXPECT_EQ(meta["reason"], oc.reason);
   EXPECT_EQ(meta["trajectory_complete"], false);
   // the last good state is the initial one, by joint name
@@ -85,7 +86,7 @@ TEST(FailureHandling, StepLimitFailsMidRunAndLastGoodStateIsTheLastCsvRow) {
   EXPECT_NE(oc.reason.find("max_steps"), std::string::npos) << oc.reason;
   const auto meta = nlohmann::json::parse(test::slurp(dir + "/out/meta.json"));
   EXPECT_EQ(meta["trajectory"], "trajectory.partial.csv");
-  EXPECT_EQ(meta["integrator"]["steps"].get<long>(), 41);
+  EXPECT_GT(meta["integrator"]["steps"].get<long>(), 40);  // checked after each stepTo
   std::vector<std::string> header;
   const auto data = rows(dir + "/out/trajectory.partial.csv", &header);
   ASSERT_GE(data.size(), 3u);
@@ -98,10 +99,12 @@ TEST(FailureHandling, StepLimitFailsMidRunAndLastGoodStateIsTheLastCsvRow) {
   EXPECT_LE(lg["time_s"].get<double>(), oc.t_end_s);
   for (size_t c = 0; c < header.size(); ++c) {
     for (const char* j : {"j1", "j2"}) {
-      if (header[c] == std::string(j) + "_q_rad")
+      if (header[c] == std::string(j) + "_q_rad") {
         EXPECT_NEAR(lg["q_rad"][j].get<double>(), last[c], kCsvTol * std::abs(last[c]));
-      if (header[c] == std::string(j) + "_qdot_rad_per_s")
+      }
+      if (header[c] == std::string(j) + "_qdot_rad_per_s") {
         EXPECT_NEAR(lg["u_rad_per_s"][j].get<double>(), last[c], kCsvTol * std::abs(last[c]));
+      }
     }
   }
   // the finger fell: the state moved away from the initial one
@@ -115,7 +118,7 @@ TEST(FailureHandling, StepSizeCollapseFails) {
   const RunOutcome oc = runExperiment(loadConfig(cfg), dir + "/out");
   EXPECT_EQ(oc.status, "failed") << oc.reason;
   EXPECT_LT(oc.t_end_s, 1.0);
-  EXPECT_FALSE(oc.reason.empty());
+  EXPECT_NE(oc.reason.find("rk-merson failed"), std::string::npos) << oc.reason;
   const auto meta = nlohmann::json::parse(test::slurp(dir + "/out/meta.json"));
   EXPECT_TRUE(meta["last_good_state"].contains("q_rad"));
 }
