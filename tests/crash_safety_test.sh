@@ -25,7 +25,7 @@ controller:
   time_constant_s: 0.02
   targets_deg: {j1: 15, j2: 30}
 integrator: {name: rk-merson, accuracy: 1.0e-7}
-duration_s: 0.3
+duration_s: 1.0
 sample_interval_s: 0.0005
 output: {plots: false}
 sweep:
@@ -73,27 +73,30 @@ PY
 }
 
 start=$(date +%s.%N)
-"$cli" sweep "$work/sweep.yaml" --out "$work/ref" --jobs 2 > /dev/null
+"$cli" sweep "$work/sweep.yaml" --out "$work/ref" --jobs 2 > /dev/null 2>&1
 ref_s=$(echo "$(date +%s.%N) - $start" | bc)
 check_dir "$work/ref"
 
 resume=""
 kills=0
+torn=0  # kills that left a half-built run (a temp dir) behind
 for i in 1 2 3 4; do
-  # a random moment within the uninterrupted sweep's duration
-  delay=$(echo "scale=3; $ref_s * $((RANDOM % 800)) / 1000" | bc)
+  # a random moment within what is left of the sweep (finished runs are skipped)
+  left=$((12 - $(ls "$work/k/runs" 2> /dev/null | grep -cv '\.tmp\.' || true)))
+  delay=$(echo "scale=3; $ref_s * $left / 12 * $((RANDOM % 800)) / 1000" | bc)
   "$cli" sweep "$work/sweep.yaml" --out "$work/k" --jobs 2 $resume > /dev/null 2>&1 &
   pid=$!
   sleep "$delay"
   if kill -KILL "$pid" 2> /dev/null; then kills=$((kills + 1)); fi
   wait "$pid" 2> /dev/null || true
   check_dir "$work/k"
+  if ls "$work/k/runs" 2> /dev/null | grep -q '\.tmp\.'; then torn=$((torn + 1)); fi
   resume=--resume
 done
-"$cli" sweep "$work/sweep.yaml" --out "$work/k" --jobs 2 --resume > /dev/null
+"$cli" sweep "$work/sweep.yaml" --out "$work/k" --jobs 2 --resume > /dev/null 2>&1
 check_dir "$work/k"
 cmp "$work/ref/summary.csv" "$work/k/summary.csv" || fail "summary.csv differs from the uninterrupted sweep"
 if ls "$work/k/runs" | grep -q '\.tmp\.'; then fail "temp dirs left: $(ls "$work/k/runs")"; fi
 [ "$(ls "$work/k/runs" | wc -l)" = 12 ] || fail "expected 12 run dirs"
 [ "$kills" -ge 2 ] || fail "only $kills kills landed before the sweep finished"
-echo "crash_safety: ok ($kills kills of 4 landed; uninterrupted sweep ${ref_s} s)"
+echo "crash_safety: ok ($kills kills of 4 landed, $torn mid-run; uninterrupted sweep ${ref_s} s)"
