@@ -4,17 +4,21 @@
 
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <string>
 
 #include "model/hand_model.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
-#include <fstream>
+#include "tests/experiments_test_util.h"
 
 namespace handsim {
+
+inline std::string kQuirksDir() { return std::string(HANDSIM_TEST_DATA_DIR) + "/urdf_quirks/"; }
+
 namespace {
 
-const std::string kQuirks = std::string(HANDSIM_TEST_DATA_DIR) + "/urdf_quirks/";
+const std::string kQuirks = kQuirksDir();
 constexpr double kParseTol = 1e-15;  // numbers are parsed, not computed
 
 const JointSpec& joint(const HandDescription& d, const std::string& n) {
@@ -153,3 +157,12 @@ TEST(UrdfQuirks, JointLoopIsRejectedNamingTheLinkAndJoint) {
 
 }  // namespace
 }  // namespace handsim
+
+TEST(UrdfQuirksCli, HandsimModelPrintsTheWarningsAndTheSummary) {
+  unsetenv("ROS_PACKAGE_PATH");
+  const handsim::test::CliResult r = handsim::test::runCli("model " + handsim::kQuirksDir() + "vendor_xacro.urdf");
+  EXPECT_EQ(r.status, 0) << r.out;
+  EXPECT_NE(r.out.find("handsim: warning: "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("palm_collision.stl"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("\"name\": \"vendor_hand\""), std::string::npos) << r.out;
+}
