@@ -3,6 +3,8 @@
 # whole test suite under it. Any sanitizer finding fails the test that hit it
 # (UBSan: -fno-sanitize-recover, halt_on_error). Suppressions: only third-party
 # code, listed with the reason in scripts/sanitizer/*.supp.
+# -Wno-maybe-uninitialized (preset): GCC 12 false positives inside libstdc++'s
+# <regex> under -fsanitize (std::function in _NFA::_M_insert_repeat).
 # Excluded: `plots` (Python/matplotlib only, no handsim code runs under the
 # sanitizers there; the Release run covers it).
 set -euo pipefail
