@@ -5,6 +5,9 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <map>
@@ -72,7 +75,81 @@ std::string num(double v) {
   return os.str();
 }
 
-LinkSpec convertLink(const urdf::Link& link, const std::string& source) {
+// XML attribute-value normalisation (XML 1.0 sec. 3.3.3, as for tokenized types):
+// tabs and line breaks become spaces, leading/trailing spaces go. xacro output
+// splits long values over lines; urdfdom's number parser rejects any of that.
+std::string normaliseAttributeValues(const std::string& xml) {
+  std::string out;
+  out.reserve(xml.size());
+  size_t i = 0;
+  auto copyThrough = [&](const char* end) {  // copy up to and including `end`
+    const size_t e = xml.find(end, i);
+    const size_t stop = e == std::string::npos ? xml.size() : e + std::strlen(end);
+    out.append(xml, i, stop - i);
+    i = stop;
+  };
+  while (i < xml.size()) {
+    if (xml.compare(i, 4, "<!--") == 0) copyThrough("-->");
+    else if (xml.compare(i, 9, "<![CDATA[") == 0) copyThrough("]]>");
+    else if (xml.compare(i, 2, "<?") == 0) copyThrough("?>");
+    else if (xml[i] == '<') {
+      // a tag: normalise each quoted value up to the closing '>'
+      while (i < xml.size() && xml[i] != '>') {
+        const char c = xml[i];
+        if (c != '"' && c != '\'') {
+          out += c;
+          ++i;
+          continue;
+        }
+        const size_t close = xml.find(c, i + 1);
+        if (close == std::string::npos) break;  // malformed: left to the XML parser
+        std::string v = xml.substr(i + 1, close - i - 1);
+        for (char& ch : v)
+          if (ch == '\t' || ch == '\n' || ch == '\r') ch = ' ';
+        const size_t b = v.find_first_not_of(' '), e = v.find_last_not_of(' ');
+        v = b == std::string::npos ? std::string() : v.substr(b, e - b + 1);
+        out += c;
+        out += v;
+        out += c;
+        i = close + 1;
+      }
+      if (i < xml.size()) out += xml[i++];
+    } else {
+      out += xml[i++];
+    }
+  }
+  if (i < xml.size()) out.append(xml, i, std::string::npos);
+  return out;
+}
+
+// The file a URDF mesh filename points at, or "" if it cannot be found.
+std::string resolveMesh(const std::string& filename, const std::string& base_dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const std::string pkg_prefix = "package://", file_prefix = "file://";
+  if (filename.rfind(pkg_prefix, 0) == 0) {
+    const std::string rest = filename.substr(pkg_prefix.size());
+    const size_t slash = rest.find('/');
+    if (slash == std::string::npos) return "";
+    const std::string pkg = rest.substr(0, slash), rel = rest.substr(slash + 1);
+    const char* env = std::getenv("ROS_PACKAGE_PATH");
+    std::stringstream dirs(env ? env : "");
+    for (std::string dir; std::getline(dirs, dir, ':');) {
+      if (dir.empty()) continue;
+      // a directory holding the package, or the package directory itself
+      if (fs::is_regular_file(fs::path(dir) / pkg / rel, ec)) return (fs::path(dir) / pkg / rel).string();
+      if (fs::path(dir).filename() == pkg && fs::is_regular_file(fs::path(dir) / rel, ec))
+        return (fs::path(dir) / rel).string();
+    }
+    return "";
+  }
+  fs::path p = filename.rfind(file_prefix, 0) == 0 ? fs::path(filename.substr(file_prefix.size())) : fs::path(filename);
+  if (p.is_relative() && !base_dir.empty()) p = fs::path(base_dir) / p;
+  return fs::is_regular_file(p, ec) ? p.string() : "";
+}
+
+LinkSpec convertLink(const urdf::Link& link, const std::string& source, const std::string& base_dir,
+                     std::vector<std::string>& warnings) {
   LinkSpec out;
   out.name = link.name;
   if (link.inertial) {
@@ -135,7 +212,14 @@ LinkSpec convertLink(const urdf::Link& link, const std::string& source) {
       case urdf::Geometry::MESH:
         s.kind = CollisionShape::Kind::Mesh;
         s.mesh_filename = static_cast<const urdf::Mesh&>(*col->geometry).filename;
+        s.mesh_path = resolveMesh(s.mesh_filename, base_dir);
         break;
+    }
+    // an unresolvable mesh: skipped (kinematics and dynamics do not need it)
+    if (s.kind == CollisionShape::Kind::Mesh && s.mesh_path.empty()) {
+      warnings.push_back(source + ": link '" + link.name + "' <collision><mesh filename='" + s.mesh_filename +
+                         "'>: file not found, collision geometry skipped");
+      continue;
     }
     out.collisions.push_back(s);
   }
@@ -196,14 +280,14 @@ JointSpec convertJoint(const urdf::Joint& j, const std::string& source) {
 
 }  // namespace
 
-HandDescription parseUrdfString(const std::string& xml, const std::string& source) {
+HandDescription parseUrdfString(const std::string& xml, const std::string& source, const std::string& base_dir) {
   urdf::ModelInterfaceSharedPtr model;
   {
     std::lock_guard<std::mutex> lock(g_parse_mutex);
     CapturingHandler handler;
     console_bridge::useOutputHandler(&handler);
     try {
-      model = urdf::parseURDF(xml);
+      model = urdf::parseURDF(normaliseAttributeValues(xml));
     } catch (const std::exception& e) {
       console_bridge::restorePreviousOutputHandler();
       fail(source, std::string("invalid URDF: ") + e.what());
@@ -214,6 +298,19 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
                                                                  : handler.messages));
   }
 
+  // urdfdom links hold their children by shared_ptr: a joint whose parent is its own
+  // child makes a cycle that would never be freed. Break all links on the way out.
+  struct TreeReleaser {
+    urdf::ModelInterfaceSharedPtr& m;
+    ~TreeReleaser() {
+      for (auto& [name, l] : m->links_) {
+        l->child_links.clear();
+        l->child_joints.clear();
+        l->parent_joint.reset();
+      }
+    }
+  } releaser{model};
+
   HandDescription desc;
   desc.name = model->getName();
   desc.source = source;
@@ -222,7 +319,7 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
 
   // Links and joints in tree order (parents first), depth-first from the root.
   std::function<void(const urdf::Link&)> visit = [&](const urdf::Link& link) {
-    desc.links.push_back(convertLink(link, source));
+    desc.links.push_back(convertLink(link, source, base_dir, desc.warnings));
     for (const auto& j : link.child_joints) {
       desc.joints.push_back(convertJoint(*j, source));
       const auto child = model->getLink(j->child_link_name);
@@ -231,6 +328,16 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
     }
   };
   visit(*model->getRoot());
+  // every link hangs from the root (a joint loop, e.g. parent == child, leaves some out)
+  if (desc.links.size() != model->links_.size()) {
+    for (const auto& [name, l] : model->links_) {
+      if (desc.findLink(name) >= 0) continue;
+      std::string via;
+      if (const auto pj = l->parent_joint) via = " (its parent joint '" + pj->name + "' has parent link '" + pj->parent_link_name + "')";
+      fail(source, "link '" + name + "' is not connected to the root link '" + desc.root_link + "'" + via +
+                       ": joints must form a tree");
+    }
+  }
 
   // Mimic: leader must exist and be movable; no cycles.
   for (const auto& j : desc.joints) {
@@ -272,7 +379,7 @@ HandDescription loadUrdfFile(const std::string& path) {
   if (!in) throw ModelError(path + ": cannot open URDF file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parseUrdfString(ss.str(), path);
+  return parseUrdfString(ss.str(), path, std::filesystem::path(path).parent_path().string());
 }
 
 }  // namespace handsim
