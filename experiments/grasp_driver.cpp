@@ -138,17 +138,7 @@ GraspConfig parseGraspConfig(const YAML::Node& root, const std::string& source) 
   return c;
 }
 
-GraspConfig loadGraspConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read the file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
-  }
-  return parseGraspConfig(root, path);
-}
+GraspConfig loadGraspConfig(const std::string& path) { return parseGraspConfig(readConfigYaml(path), path); }
 
 namespace {
 

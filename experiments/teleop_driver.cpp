@@ -129,17 +129,7 @@ TeleopConfig parseTeleopConfig(const YAML::Node& root, const std::string& source
   return c;
 }
 
-TeleopConfig loadTeleopConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read the file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
-  }
-  return parseTeleopConfig(root, path);
-}
+TeleopConfig loadTeleopConfig(const std::string& path) { return parseTeleopConfig(readConfigYaml(path), path); }
 
 std::vector<HumanRecordingFrame> loadHumanRecording(const std::string& path) {
   std::ifstream in(path);

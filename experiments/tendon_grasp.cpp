@@ -97,17 +97,7 @@ TendonGraspSetup parseTendonGraspConfig(const YAML::Node& root, const std::strin
   return s;
 }
 
-TendonGraspSetup loadTendonGraspConfig(const std::string& path) {
-  YAML::Node root;
-  try {
-    root = YAML::LoadFile(path);
-  } catch (const YAML::BadFile&) {
-    throw ConfigError(path + ": cannot read the file");
-  } catch (const YAML::Exception& e) {
-    throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax: " + e.msg);
-  }
-  return parseTendonGraspConfig(root, path);
-}
+TendonGraspSetup loadTendonGraspConfig(const std::string& path) { return parseTendonGraspConfig(readConfigYaml(path), path); }
 
 TendonGraspResult runTendonGrasp(const TendonGraspSetup& su, const std::string& out_dir) {
   const HandDescription desc = loadUrdfFile(su.urdf);
