@@ -9,6 +9,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/control_test_util.h"
+
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -43,35 +45,12 @@ double closedFormError(double kp, double kd, double e0, double ed0, double t) {
   return A * std::exp(r1 * t) + B * std::exp(r2 * t);
 }
 
-// Integrates with RK-Merson from `state` to t_end, calling f at every kSample_s.
 void simulate(HandModel& model, SimTK::State& state, double t_end, const std::function<void(const SimTK::State&)>& f) {
-  SimTK::RungeKuttaMersonIntegrator integ(model.system());
-  integ.setAccuracy(kIntegratorAccuracy);
-  integ.setConstraintTolerance(kConstraintTol);
-  integ.initialize(state);
-  model.system().realize(integ.getState(), SimTK::Stage::Velocity);
-  f(integ.getState());
-  const int n = static_cast<int>(std::lround(t_end / kSample_s));
-  for (int k = 1; k <= n; ++k) {
-    integ.stepTo(k * kSample_s);
-    model.system().realize(integ.getState(), SimTK::Stage::Velocity);
-    f(integ.getState());
-  }
-  state = integ.getState();
+  test::simulateSampled(model, state, t_end, kSample_s, kIntegratorAccuracy, kConstraintTol, f);
 }
 
-std::string sci(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
-
-SimTK::Vector vec(std::initializer_list<double> v) {
-  SimTK::Vector out(static_cast<int>(v.size()));
-  int i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
+using test::sci;
+using test::vec;
 
 // Runs the closed-form oracle: initial error e0 = q_d(0) - q(0) (q̇(0) = 0),
 // returns the max |e(t) - e_closed(t)| over all DOFs and samples.

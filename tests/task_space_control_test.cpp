@@ -10,6 +10,8 @@
 
 #include <gtest/gtest.h>
 
+#include "tests/control_test_util.h"
+
 #include <cmath>
 #include <cstdio>
 #include <functional>
@@ -31,33 +33,11 @@ constexpr double kTaskClosedFormTol_m = 1e-8;  // closed form vs simulation (int
 std::string hand(const std::string& f) { return std::string(HANDSIM_SOURCE_DIR) + "/model/hands/" + f; }
 
 void simulate(HandModel& model, SimTK::State& state, double t_end, const std::function<void(const SimTK::State&)>& f) {
-  SimTK::RungeKuttaMersonIntegrator integ(model.system());
-  integ.setAccuracy(kIntegratorAccuracy);
-  integ.setConstraintTolerance(kConstraintTol);
-  integ.initialize(state);
-  model.system().realize(integ.getState(), SimTK::Stage::Velocity);
-  f(integ.getState());
-  const int n = static_cast<int>(std::lround(t_end / kSample_s));
-  for (int k = 1; k <= n; ++k) {
-    integ.stepTo(k * kSample_s);
-    model.system().realize(integ.getState(), SimTK::Stage::Velocity);
-    f(integ.getState());
-  }
-  state = integ.getState();
+  test::simulateSampled(model, state, t_end, kSample_s, kIntegratorAccuracy, kConstraintTol, f);
 }
 
-std::string sci(double x) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", x);
-  return buf;
-}
-
-SimTK::Vector vec(std::initializer_list<double> v) {
-  SimTK::Vector out(static_cast<int>(v.size()));
-  int i = 0;
-  for (double x : v) out[i++] = x;
-  return out;
-}
+using test::sci;
+using test::vec;
 
 // Critically damped closed form: e(t) = (e0 + (ė0 + ωn e0) t) e^(-ωn t).
 SimTK::Vec3 criticallyDamped(double wn, const SimTK::Vec3& e0, const SimTK::Vec3& ed0, double t) {
