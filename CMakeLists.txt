@@ -28,6 +28,7 @@ find_package(urdfdom REQUIRED)
 find_package(yaml-cpp REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Qhull REQUIRED)
+find_package(nlohmann_json 3.2 REQUIRED)  # Debian nlohmann-json3-dev (header-only)
 
 include(cmake/handsim_warnings.cmake)
 
@@ -64,7 +65,7 @@ target_link_libraries(handsim PUBLIC
   SimTKsimbody SimTKmath SimTKcommon
   Eigen3::Eigen
   handsim_cvode
-  ${urdfdom_LIBRARIES} yaml-cpp CLI11::CLI11)
+  ${urdfdom_LIBRARIES} yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_include_directories(handsim PUBLIC ${urdfdom_INCLUDE_DIRS})
 if(Qhull_FOUND)
   target_link_libraries(handsim PUBLIC Qhull::qhullcpp Qhull::qhull_r)

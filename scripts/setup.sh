@@ -2,7 +2,7 @@
 # Installs the Debian 12 packages handsim needs (idempotent: only what is missing).
 set -euo pipefail
 pkgs=(cmake g++ make libsimbody-dev libeigen3-dev libsundials-dev liburdfdom-dev
-      libyaml-cpp-dev libcli11-dev libgtest-dev libqhull-dev libbenchmark-dev
+      libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libqhull-dev libbenchmark-dev
       python3-matplotlib)
 missing=()
 for p in "${pkgs[@]}"; do
