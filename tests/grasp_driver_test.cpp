@@ -9,9 +9,13 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <map>
 #include <set>
+#include <sstream>
 
+#include "contact/link_contact_points.h"
 #include "experiments/atomic_file.h"
+#include "model/urdf_loader.h"
 
 namespace fs = std::filesystem;
 
@@ -46,27 +50,114 @@ std::set<std::string> contactLinks(const GraspOutcome& g) {
   return s;
 }
 
-TEST(GraspDriver, BarrettGraspsMugInForceClosure) {
-  // The shipped mug config. With this URDF's 40° distal offset the fingertips
-  // lead, so the mug is first touched by the distal links: each motor stops
-  // there (joints before the link stop) and no proximal link is obstructed, so
-  // no clutch slips.
+// Closed-form onset of a proximal contact (planar, in the finger's flexion
+// plane, World y-z): link2's contact sphere centres (y, z) in its joint frame
+// rotate about the proximal joint J = (50 mm, 0) (URDF: knuckle l1 = 50 mm,
+// spread 0) by theta = q2 + 5° (the URDF's phi2 row); a sphere of radius r
+// touches the cylinder (axis along x through C, radius R) when
+// |J + Rot(theta) p - C| = R + r, i.e. cos(theta + alpha - beta) =
+// (rho² + |w|² - (R + r)²) / (2 rho |w|), w = C - J, p = rho (cos alpha, sin alpha),
+// beta = arg w. Returns the smallest q2 >= 0 over the spheres (rad).
+double proximalContactOnsetQ2(const std::vector<ContactPointSpec>& link2_points, double c_y, double c_z, double R) {
+  const double kKnuckle_m = 0.05, kPhi2_rad = 5 * M_PI / 180;
+  const double wy = c_y - kKnuckle_m, wz = c_z, W = std::hypot(wy, wz), beta = std::atan2(wz, wy);
+  double best = INFINITY;
+  for (const ContactPointSpec& p : link2_points) {
+    const double y = p.p_L[1], z = p.p_L[2], rho = std::hypot(y, z), alpha = std::atan2(z, y);
+    const double c = (rho * rho + W * W - std::pow(R + p.radius_m, 2)) / (2 * rho * W);
+    if (std::abs(c) > 1) continue;
+    for (double sgn : {-1.0, 1.0}) {
+      const double q = std::remainder(beta - alpha + sgn * std::acos(c) - kPhi2_rad, 2 * M_PI);
+      if (q >= 0) best = std::min(best, q);
+    }
+  }
+  return best;
+}
+
+// Columns of a CSV file by header name.
+std::map<std::string, std::vector<std::string>> readCsv(const std::string& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
+  std::map<std::string, std::vector<std::string>> cols;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    size_t k = 0;
+    for (std::string f; std::getline(ls, f, ',') && k < names.size(); ++k) cols[names[k]].push_back(f);
+  }
+  return cols;
+}
+
+TEST(GraspDriver, BarrettWrapsMugInForceClosureAndBreaksAwayWhereProximalLinksAreStopped) {
+  // The shipped mug config (seed 000 §4.2): the mug sits toward F1/F2, whose
+  // proximal links touch it first; their clutches slip and the distal links
+  // close around it. F3 reaches over and touches with its distal link only,
+  // so its clutch never slips.
   const std::string out = tempDir("mug");
-  const GraspOutcome g = runGrasp(loadGraspConfig(kConfig), out);
+  const GraspConfig cfg = loadGraspConfig(kConfig);
+  const GraspOutcome g = runGrasp(cfg, out);
   ASSERT_TRUE(g.ok) << g.reason;
   const std::set<std::string> links = contactLinks(g);
-  for (const char* f : {"f1", "f2", "f3"}) EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
+  for (const char* f : {"f1", "f2"}) {
+    EXPECT_TRUE(links.count(std::string(f) + "_link2")) << f << " proximal";
+    EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
+  }
+  EXPECT_TRUE(links.count("f3_link3")) << "f3 distal";
+  EXPECT_FALSE(links.count("f3_link2")) << "f3 proximal";
   EXPECT_TRUE(g.final_quality.force_closure) << g.final_quality.degenerate_reason;
   EXPECT_GT(g.final_quality.epsilon, 0);
   EXPECT_GT(g.final_quality.volume, 0);
-  for (const auto& c : g.final_status.clutches) EXPECT_EQ(c.breakaways, 0) << c.follower;
-  for (size_t a = 0; a < g.motor_names.size(); ++a) {
-    if (g.motor_names[a] == "f1_spread") continue;
+
+  // breakaway exactly on the fingers whose proximal link was touched before the motor stopped
+  const auto contacts = readCsv((fs::path(out) / "contacts.csv").string());
+  const auto& c_t = contacts.at("time_s");
+  const auto& c_link = contacts.at("link");
+  auto firstContact = [&](const std::string& link) {
+    for (size_t i = 0; i < c_t.size(); ++i)
+      if (c_link[i] == link) return std::stod(c_t[i]);
+    return static_cast<double>(INFINITY);
+  };
+  for (const auto& c : g.final_status.clutches) {
+    const std::string f = c.follower.substr(0, 2);
+    const size_t a = std::find(g.motor_names.begin(), g.motor_names.end(), f + "_j2") - g.motor_names.begin();
+    ASSERT_LT(a, g.motor_names.size());
     const MotorStatus& m = g.final_status.motors[a];
-    EXPECT_EQ(m.mode, MotorMode::Stopped) << g.motor_names[a];
-    ASSERT_GE(m.stopped_by_link, 0) << g.motor_names[a];
-    EXPECT_EQ(g.link_names[m.stopped_by_link], g.motor_names[a].substr(0, 2) + "_link3");
+    ASSERT_EQ(m.mode, MotorMode::Stopped) << f;
+    EXPECT_EQ(g.link_names[m.stopped_by_link], f + "_link3") << f;
+    const bool proximal_stopped = firstContact(f + "_link2") < m.stop_time_s;
+    EXPECT_EQ(c.breakaways, proximal_stopped ? 1 : 0) << c.follower;
+    EXPECT_EQ(c.engaged, !proximal_stopped) << c.follower;
+    if (proximal_stopped) {
+      EXPECT_GT(c.first_breakaway_s, firstContact(f + "_link2") - cfg.sample_interval_s) << f;
+      EXPECT_LT(c.first_breakaway_s, m.stop_time_s) << f;
+    }
   }
+  EXPECT_EQ(g.final_status.clutches.size(), 3u);
+
+  // F1's proximal contact starts where the closed form says: the sample before
+  // the first contact sample is below the onset angle, the first one at or above
+  LinkContactSampling sampling;
+  sampling.spacing_m = cfg.spacing_m;
+  sampling.box_sphere_radius_m = cfg.sphere_radius_m;
+  sampling.box_faces = cfg.faces;
+  const HandDescription desc = loadUrdfFile(cfg.hand.urdf);
+  const double q2_onset = proximalContactOnsetQ2(linkContactPoints(desc, "f1_link2", sampling),
+                                                 cfg.object.position_m[1], cfg.object.position_m[2], cfg.object.radius_m);
+  ASSERT_TRUE(std::isfinite(q2_onset));
+  const auto traj = readCsv((fs::path(out) / "trajectory.csv").string());
+  const auto& t = traj.at("time_s");
+  const auto& q2 = traj.at("f1_j2_q_rad");
+  const double t_contact = firstContact("f1_link2");
+  size_t k = 0;
+  while (k < t.size() && std::stod(t[k]) < t_contact) ++k;
+  ASSERT_GT(k, 0u);
+  ASSERT_LT(k, t.size());
+  EXPECT_LT(std::stod(q2[k - 1]), q2_onset);
+  EXPECT_GE(std::stod(q2[k]), q2_onset);
+
   for (const char* f : {"trajectory.csv", "grasp.csv", "contacts.csv", "quality.json", "gws_force.json", "gws_torque.json",
                         "meta.json"})
     EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
@@ -74,10 +165,10 @@ TEST(GraspDriver, BarrettGraspsMugInForceClosure) {
   const nlohmann::json q = nlohmann::json::parse(readFile((fs::path(out) / "quality.json").string()));
   std::vector<GraspContact> cs;
   for (const auto& c : q["contacts"]) {
-    GraspContact k;
-    for (int i = 0; i < 3; ++i) k.p_O[i] = c["p_O_m"][i], k.n_O[i] = c["n_O"][i];
-    k.mu = c["mu"];
-    cs.push_back(k);
+    GraspContact kc;
+    for (int i = 0; i < 3; ++i) kc.p_O[i] = c["p_O_m"][i], kc.n_O[i] = c["n_O"][i];
+    kc.mu = c["mu"];
+    cs.push_back(kc);
   }
   const GwsResult re = evaluateGrasp(cs, Eigen::Vector3d::Zero(), q["max_radius_m"], q["cone_edges"]);
   EXPECT_NEAR(re.epsilon, q["epsilon"].get<double>(), kEpsilonRecomputeTol);
@@ -87,39 +178,30 @@ TEST(GraspDriver, BarrettGraspsMugInForceClosure) {
   for (const auto& c : g.final_contacts) EXPECT_DOUBLE_EQ(c.mu, 1.0);
 }
 
-// A bar across F1 and F2 near their proximal joints: their proximal links are
-// obstructed first.
-YAML::Node barConfig() {
+TEST(GraspDriver, CylinderCentredBetweenTheFingersIsTouchedByTheFingertipsFirst) {
+  // The distal links lead (40° distal offset): every motor stops at a distal
+  // contact, no proximal link is obstructed, no clutch slips.
   YAML::Node root = shipped();
   YAML::Node p;
-  for (double x : {0.0, 100.0, 38.0}) p.push_back(x);
+  for (double x : {0.0, 0.0, 58.0}) p.push_back(x);
   root["object"]["position_mm"] = p;
-  root["object"]["radius_mm"] = 20;
-  return root;
-}
-
-TEST(GraspDriver, BreakawayOnlyOnFingersWhoseProximalLinkIsObstructed) {
-  const GraspOutcome g = runGrasp(parseGraspConfig(barConfig(), kConfig), tempDir("bar"));
+  const GraspOutcome g = runGrasp(parseGraspConfig(root, kConfig), tempDir("centred"));
   ASSERT_TRUE(g.ok) << g.reason;
   const std::set<std::string> links = contactLinks(g);
-  for (const char* f : {"f1", "f2"}) {
-    EXPECT_TRUE(links.count(std::string(f) + "_link2")) << f << " proximal";
-    EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
-  }
-  for (const auto& c : g.final_status.clutches) {
-    if (c.follower == "f3_j3") {
-      // F3 closes freely (to its limit): its clutch never slips
-      EXPECT_EQ(c.breakaways, 0);
-      EXPECT_TRUE(c.engaged);
-    } else {
-      EXPECT_EQ(c.breakaways, 1) << c.follower;
-      EXPECT_FALSE(c.engaged) << c.follower;
-    }
+  for (const char* f : {"f1", "f2", "f3"}) EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
+  for (const auto& c : g.final_status.clutches) EXPECT_EQ(c.breakaways, 0) << c.follower;
+  for (size_t a = 0; a < g.motor_names.size(); ++a) {
+    if (g.motor_names[a] == "f1_spread") continue;
+    const MotorStatus& m = g.final_status.motors[a];
+    EXPECT_EQ(m.mode, MotorMode::Stopped) << g.motor_names[a];
+    ASSERT_GE(m.stopped_by_link, 0) << g.motor_names[a];
+    EXPECT_EQ(g.link_names[m.stopped_by_link], g.motor_names[a].substr(0, 2) + "_link3");
   }
 }
 
 TEST(GraspDriver, ClutchesReengageWhenTheMotionReverses) {
-  YAML::Node root = barConfig();
+  // the mug: F1 and F2 break away at ≈ 0.56 s; opening at 0.8 s re-engages them
+  YAML::Node root = shipped();
   root["auto_grasp"]["reverse_at_s"] = 0.8;
   root["duration_s"] = 1.6;
   const GraspOutcome g = runGrasp(parseGraspConfig(root, kConfig), tempDir("reverse"));

@@ -1,12 +1,16 @@
 # `handsim grasp`: the GraspIt! mug example (Miller & Allen, seed 000 §4.2):
 # a BarrettHand with rubber links wraps a glass cylinder lying across the palm.
 # The three finger motors close at the same velocity, the spread motor is 0.
-# With this URDF's 40° distal offset (GraspIt! BH8-262 "d1/3 + 40") the
-# fingertips lead: the distal links touch the mug first, each finger motor
-# stops there, no proximal link is obstructed and no clutch slips (a force-
-# closure fingertip grasp). An object near the proximal joints (the test's bar
-# at y = 100 mm, z = 38 mm, radius 20 mm) obstructs the proximal links: the
-# clutch breaks away and the distal link closes around it (a wrap).
+# Geometry (this URDF: proximal joints 50 mm either side of the palm centre,
+# 5° proximal and 40° distal offsets, GraspIt! BH8-262): a cylinder centred
+# between the opposing fingers is always touched by the fingertips first (the
+# distal link leads for every radius that clears the knuckles), so nothing
+# breaks away and the grasp is a fingertip grasp. The mug here sits 30 mm
+# toward F1/F2 (as the seed's hand was translated onto the mug): their proximal
+# links touch it first (closed form: q2 = 44.04°), their clutches break away
+# and the distal links close around it; F3 reaches over and touches with its
+# distal link (no breakaway). The result is a force-closure wrap grasp with
+# proximal and distal contacts (tests/grasp_driver_test.cpp).
 # Degrees and millimetres here, SI inside.
 hand:
   urdf: ../../model/hands/barrett_bh8.urdf
@@ -18,7 +22,7 @@ materials:                        # friction from contact/materials.yaml (GraspI
 object:
   name: mug
   shape: cylinder                 # axis z_O; rpy turns it along the palm's x axis
-  position_mm: [0, 0, 58]         # clear of the knuckles (their boxes reach z = 10 mm)
+  position_mm: [0, 30, 57]        # 12 mm above the palm: clear of the knuckles (they reach z = 10 mm)
   rpy_deg: [0, 90, 0]
   radius_mm: 45
   length_mm: 120
