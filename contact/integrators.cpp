@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <sstream>
 #include <stdexcept>
 
 #include "contact/sundials/cvode_backend.h"
@@ -68,7 +69,10 @@ SimulationResult runSimbody(const HandModel& model, SimTK::State& state, const S
   if (o.max_step_s > 0) integ->setMaximumStepSize(o.max_step_s);
   integ->setMinimumStepSize(o.min_step_s);
   integ->setFinalTime(o.t_final_s);
-  integ->setInternalStepLimit(100000);  // returns ReachedStepLimit; we keep looping up to max_steps
+  // stepTo returns ReachedStepLimit after this many internal steps; we keep
+  // looping up to max_steps and check for a stall at each return
+  const int kStallWindowSteps = 10000;
+  integ->setInternalStepLimit(kStallWindowSteps);
 
   SimulationResult res;
   const double t0 = state.getTime();
@@ -103,9 +107,20 @@ SimulationResult runSimbody(const HandModel& model, SimTK::State& state, const S
     try {
       // CPodes keeps returning at the final time: loop on t, not on status
       while (integ->getTime() < t_target) {
+        const double t_before = integ->getTime();
         const SimTK::Integrator::SuccessfulStepStatus st = integ->stepTo(t_target, o.t_final_s);
         if (!allFinite(integ->getState().getY())) return fail("non-finite state (NaN/Inf)");
         if (integ->getNumStepsTaken() > o.max_steps) return fail("more than max_steps internal steps");
+        // stall: a whole window of accepted steps at (about) the minimum step size.
+        // Simbody accepts steps clamped to min_step_s (e.g. where a constraint
+        // stops being satisfiable), so time creeps toward a limit it never passes.
+        const double advanced_s = integ->getTime() - t_before;
+        if (st == SimTK::Integrator::ReachedStepLimit && advanced_s < 10.0 * kStallWindowSteps * o.min_step_s) {
+          std::ostringstream why;
+          why << "step-size collapse: " << kStallWindowSteps << " steps advanced only " << advanced_s
+              << " s (min_step_s " << o.min_step_s << ")";
+          return fail(why.str());
+        }
         if (st == SimTK::Integrator::EndOfSimulation) break;
       }
     } catch (const std::exception& e) {

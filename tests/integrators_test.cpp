@@ -193,6 +193,52 @@ TEST(Integrators, NonFiniteForcesEndTheRunAsFailed) {
   }
 }
 
+// A constraint that stops being satisfiable mid-run. Planar finger (l1 = l2 =
+// 50 mm), no gravity; j1 driven at constant speed w (Constraint::ConstantSpeed)
+// and a rod of length L = 20 mm from the tip to the ground point P = (100, 0) mm.
+// The tip lies on the circle of radius l2 about the j2 axis at
+// l1 (cos q1, sin q1), so the rod can be met only while
+// d = |P - p_j2| <= l2 + L, d² = |P|² + l1² - 2 |P| l1 cos q1: up to
+// q1* = acos((|P|² + l1² - (l2 + L)²) / (2 |P| l1)) = 40.54°, t* = q1* / w.
+// Start: q1 = 0 and q2 from (2 - 2 cos q2) l2² = L², on the rod.
+TEST(Integrators, UnsatisfiableConstraintEndsTheRunAsFailedAtTheAnalyticTime) {
+  const double w = 1.0, l = 0.05, L = 0.02, P = 0.1;
+  const double t_star = std::acos((P * P + l * l - (l + L) * (l + L)) / (2 * P * l)) / w;
+  // the failure time: the integrators stop within their last few (shrinking) steps before t*
+  const double kConstraintLimitTimeTol_s = 1e-3;
+  for (const char* name : kIntegrators) {
+    HandModel model(planarFinger(), planarOptions(false));
+    SimTK::MobilizedBody& b1 = model.matter().updMobilizedBody(model.link("link1").mobod);
+    SimTK::MobilizedBody& b2 = model.matter().updMobilizedBody(model.link("link2").mobod);
+    SimTK::Constraint::ConstantSpeed(b1, w);
+    const SimTK::Vec3 p_tip_B2 = model.link("link2").X_BL * SimTK::Vec3(l, 0, 0);
+    SimTK::Constraint::Rod(model.matter().updGround(), SimTK::Vec3(P, 0, 0), b2, p_tip_B2, L);
+    model.finalize();
+    SimTK::State s = model.makeState();
+    s.updQ()[model.joints()[model.jointIndex("j2")].q_index] = std::acos(1 - L * L / (2 * l * l));
+    s.updU()[model.joints()[model.jointIndex("j1")].q_index] = w;
+    SimulationOptions sim;
+    sim.integrator = name;
+    sim.t_final_s = 1.0;
+    sim.sample_dt_s = 0.01;
+    sim.accuracy = 1e-6;
+    double last_sample = -1, worst_rod_error_m = 0;
+    const SimulationResult res = simulate(model, s, sim, [&](const SimTK::State& st) {
+      last_sample = st.getTime();
+      const SimTK::Vec3 p_tip_W = b2.findStationLocationInGround(st, p_tip_B2);
+      worst_rod_error_m = std::max(worst_rod_error_m, std::abs((p_tip_W - SimTK::Vec3(P, 0, 0)).norm() - L));
+    });
+    std::printf("%s: t* = %.6f s, failed at t = %.6f s: %s\n", name, t_star, res.t_end_s, res.reason.c_str());
+    EXPECT_EQ(res.status, RunStatus::Failed) << name;
+    EXPECT_FALSE(res.reason.empty()) << name;
+    // it fails at the geometric limit (regression: rk-merson used to creep toward
+    // t* in steps of min_step_s for 2e7 steps; the stall check now ends it)
+    EXPECT_NEAR(res.t_end_s, t_star, kConstraintLimitTimeTol_s) << name;
+    EXPECT_GT(last_sample, t_star - sim.sample_dt_s) << name;  // samples up to it were delivered
+    EXPECT_LT(worst_rod_error_m, 1e-6) << name;  // every delivered sample satisfied the rod
+  }
+}
+
 TEST(Integrators, BadOptionsAreErrors) {
   HandModel model(planarFinger(), planarOptions(true));
   model.finalize();
