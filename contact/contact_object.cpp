@@ -57,8 +57,9 @@ ObjectShape objectShapeFromName(const std::string& name) {
   if (name == "box") return ObjectShape::Box;
   if (name == "sphere") return ObjectShape::Sphere;
   if (name == "cylinder") return ObjectShape::Cylinder;
+  if (name == "mesh") return ObjectShape::ConvexMesh;
   throw std::invalid_argument("unknown contact object shape '" + name +
-                              "' (expected halfspace|wall|plane|box|sphere|cylinder)");
+                              "' (expected halfspace|wall|plane|box|sphere|cylinder|mesh)");
 }
 
 const char* objectShapeName(ObjectShape shape) {
@@ -67,6 +68,7 @@ const char* objectShapeName(ObjectShape shape) {
     case ObjectShape::Box: return "box";
     case ObjectShape::Sphere: return "sphere";
     case ObjectShape::Cylinder: return "cylinder";
+    case ObjectShape::ConvexMesh: return "mesh";
   }
   return "?";
 }
@@ -95,6 +97,13 @@ void validateObject(const ContactObjectSpec& spec) {
     case ObjectShape::Cylinder:
       requirePositive(spec, "radius_m", spec.radius_m);
       requirePositive(spec, "cylinder_half_length_m", spec.cylinder_half_length_m);
+      break;
+    case ObjectShape::ConvexMesh:
+      if (!spec.mesh) throw std::invalid_argument(objectLabel(spec) + ": mesh: shape 'mesh' needs a convex mesh (null pointer)");
+      if (spec.mesh->normals_O.empty() || spec.mesh->normals_O.size() != spec.mesh->offsets_m.size() ||
+          !(spec.mesh->volume_m3 > 0))
+        throw std::invalid_argument(objectLabel(spec) + ": mesh: the convex mesh from '" + spec.mesh->source +
+                                    "' has no hull planes or no volume");
       break;
     default:
       throw std::invalid_argument(objectLabel(spec) + ": unknown shape value " +
@@ -149,6 +158,13 @@ SurfaceQuery surfaceQuery(const ContactObjectSpec& spec, const SimTK::Vec3& p_O)
                                   SimTK::Vec3(0, 0, p_O[2] >= 0 ? 1 : -1)};
       return gapsToQuery(gap, dir);
     }
+    case ObjectShape::ConvexMesh: {
+      // s = max_i (n_i·p − d_i), n = n_i of the maximising plane
+      int plane = 0;
+      out.signed_distance_m = meshPlaneDistance(*spec.mesh, p_O, &plane);
+      out.n_O = spec.mesh->normals_O[static_cast<size_t>(plane)];
+      return out;
+    }
   }
   throw std::invalid_argument(objectLabel(spec) + ": unknown shape");
 }
@@ -174,10 +190,35 @@ SimTK::MassProperties objectMassProperties(const ContactObjectSpec& spec) {
       I_O = SimTK::Inertia(m * (R2 / 4 + H2 / 3), m * (R2 / 4 + H2 / 3), m * R2 / 2);
       break;
     }
+    case ObjectShape::ConvexMesh:
+      // signed-volume tetrahedra of the hull (contact/convex_mesh.h), centre of mass off O
+      return convexMeshMassProperties(*spec.mesh, m);
     case ObjectShape::HalfSpace:
       throw std::invalid_argument(objectLabel(spec) + ": a halfspace has no finite mass properties");
   }
   return SimTK::MassProperties(m, SimTK::Vec3(0), I_O);
+}
+
+SimTK::Vec3 objectCenterOfMass(const ContactObjectSpec& spec) {
+  switch (spec.shape) {
+    case ObjectShape::Box:
+    case ObjectShape::Sphere:
+    case ObjectShape::Cylinder: return SimTK::Vec3(0);
+    case ObjectShape::ConvexMesh: return spec.mesh->centroid_O;
+    case ObjectShape::HalfSpace: break;
+  }
+  throw std::invalid_argument(objectLabel(spec) + ": a halfspace has no centre of mass");
+}
+
+double objectMaxRadius(const ContactObjectSpec& spec) {
+  switch (spec.shape) {
+    case ObjectShape::Box: return spec.box_half_extents_m.norm();
+    case ObjectShape::Sphere: return spec.radius_m;
+    case ObjectShape::Cylinder: return std::hypot(spec.radius_m, spec.cylinder_half_length_m);
+    case ObjectShape::ConvexMesh: return spec.mesh->max_radius_m;
+    case ObjectShape::HalfSpace: break;
+  }
+  throw std::invalid_argument(objectLabel(spec) + ": a halfspace has no finite radius");
 }
 
 PlacedObject placeObject(HandModel& model, const ContactObjectSpec& spec) {

@@ -4,19 +4,24 @@
 //
 // Object frame O: half-space: surface z_O = 0, material at z_O < 0, outward
 // normal +z_O. Box: centred at O, axes along O. Sphere: centre O. Cylinder:
-// axis z_O, centred at O. A fixed object sits at X_WO; a free one is a
-// MobilizedBody::Free (body frame = O, centre of mass at O) starting at X_WO.
+// axis z_O, centred at O. Convex mesh: the hull of a mesh file's vertices in
+// the file's frame (scaled to m) = O (contact/convex_mesh.h); its centre of mass
+// need not be at O. A fixed object sits at X_WO; a free one is a
+// MobilizedBody::Free (body frame = O) starting at X_WO.
 #pragma once
+#include <memory>
 #include <string>
+
+#include "contact/convex_mesh.h"
 
 #include "model/hand_model.h"
 #include "model/simbody.h"
 
 namespace handsim {
 
-enum class ObjectShape { HalfSpace, Box, Sphere, Cylinder };
+enum class ObjectShape { HalfSpace, Box, Sphere, Cylinder, ConvexMesh };
 
-/// "halfspace" (alias "wall", "plane"), "box", "sphere", "cylinder" -> shape.
+/// "halfspace" (alias "wall", "plane"), "box", "sphere", "cylinder", "mesh" -> shape.
 /// Throws std::invalid_argument naming the unknown shape and the accepted names.
 ObjectShape objectShapeFromName(const std::string& name);
 const char* objectShapeName(ObjectShape shape);
@@ -37,6 +42,7 @@ struct ContactObjectSpec {
   SimTK::Vec3 box_half_extents_m{0.01};  ///< box: half edge lengths along x_O, y_O, z_O
   double radius_m = 0.01;                ///< sphere, cylinder
   double cylinder_half_length_m = 0.01;  ///< cylinder: half length along z_O
+  std::shared_ptr<const ConvexMesh> mesh;  ///< ConvexMesh: the hull in O (immutable, shared)
   ContactMaterial material;
   bool free = false;                     ///< false: welded to Ground; true: MobilizedBody::Free
   double mass_kg = 0.1;                  ///< free objects: mass (uniform solid of the shape)
@@ -44,7 +50,8 @@ struct ContactObjectSpec {
 
 /// Throws std::invalid_argument naming the object and the key on: empty name,
 /// negative stiffness or damping, negative friction or mu_static < mu_dynamic,
-/// non-positive sizes, a free half-space, non-positive mass of a free object.
+/// non-positive sizes, a free half-space, non-positive mass of a free object,
+/// a ConvexMesh without a mesh (null pointer or no planes).
 void validateObject(const ContactObjectSpec& spec);
 
 /// Wall helper: a fixed half-space through point p_W with outward normal n_W
@@ -61,10 +68,27 @@ struct SurfaceQuery {
 /// Exact signed distance and outward normal for a point p_O (in O, m).
 /// Inside a box the nearest face decides; on an axis/centre the normal
 /// falls back to +z_O (sphere) or +x_O (cylinder side). Requires a valid spec.
+/// ConvexMesh: s(p) = max_i (n_i·p − d_i) over the hull planes, n = n_i of the
+/// maximising plane (meshPlaneDistance). Exact inside and in the face regions
+/// outside; outside near an edge or vertex s is a lower bound of the Euclidean
+/// distance, but its sign is exact (s > 0 iff outside). Contact onset roots
+/// (s = 0) and the penetration depth −s (all the spring-damper law uses) are
+/// therefore exact for penetrations shallower than the distance to the
+/// nearest other face plane.
 SurfaceQuery surfaceQuery(const ContactObjectSpec& spec, const SimTK::Vec3& p_O);
 
-/// Uniform-solid mass properties of a (free) object about its origin O (kg, kg m²).
+/// Uniform-solid mass properties of a (free) object about its origin O (kg, m,
+/// kg m²): centre of mass objectCenterOfMass(spec), inertia about O.
 SimTK::MassProperties objectMassProperties(const ContactObjectSpec& spec);
+
+/// Centre of mass of the uniform solid in O (m): O itself for box, sphere and
+/// cylinder, the hull centroid for a ConvexMesh. Throws for a half-space.
+SimTK::Vec3 objectCenterOfMass(const ContactObjectSpec& spec);
+
+/// Largest distance from the centre of mass to the surface (m), GraspIt!'s
+/// torque scale ρ: |h| (box), R (sphere), √(R² + H²) (cylinder), the largest
+/// centroid-to-vertex distance (ConvexMesh). Throws for a half-space.
+double objectMaxRadius(const ContactObjectSpec& spec);
 
 /// Where an object lives once added to a model.
 struct PlacedObject {

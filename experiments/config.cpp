@@ -79,33 +79,12 @@ ControllerConfig parseController(const ConfigReader& r, const YAML::Node& n) {
   return c;
 }
 
-ObjectConfig parseObject(const ConfigReader& r, const YAML::Node& n, const std::string& p) {
-  r.checkKeys(n, p, {"name", "shape", "fixed", "position_mm", "rpy_deg", "normal", "size_mm", "radius_mm", "length_mm",
-                     "mass_kg", "stiffness_N_per_m", "damping_N_s_per_m", "mu", "material"});
-  ObjectConfig o;
-  o.name = r.string(n, p, "name", "");
-  if (o.name.empty()) r.fail(n, p + ".name", "required");
-  o.shape = r.choice(n, p, "shape", o.shape, {"half_space", "box", "sphere", "cylinder"});
-  o.fixed = r.boolean(n, p, "fixed", true);
-  o.position_m = r.vec3(n, p, "position_mm", o.position_m, kMm);
-  o.rpy_rad = r.vec3(n, p, "rpy_deg", o.rpy_rad, kDeg);
-  o.normal = r.vec3(n, p, "normal", o.normal, 1.0);
-  if (std::hypot(o.normal[0], o.normal[1], o.normal[2]) < 1e-12) r.fail(n["normal"], p + ".normal", "must be non-zero");
-  o.size_m = r.vec3(n, p, "size_mm", o.size_m, kMm);
-  o.radius_m = r.nonNegative(n, p, "radius_mm", 0) * kMm;
-  o.length_m = r.nonNegative(n, p, "length_mm", 0) * kMm;
-  if (o.shape == "box" && !(o.size_m[0] > 0 && o.size_m[1] > 0 && o.size_m[2] > 0))
-    r.fail(n, p + ".size_mm", "a box needs three positive edge lengths");
-  if ((o.shape == "sphere" || o.shape == "cylinder") && !(o.radius_m > 0)) r.fail(n, p + ".radius_mm", "must be > 0");
-  if (o.shape == "cylinder" && !(o.length_m > 0)) r.fail(n, p + ".length_mm", "must be > 0");
-  o.mass_kg = r.nonNegative(n, p, "mass_kg", 0);
-  if (!o.fixed && !(o.mass_kg > 0)) r.fail(n, p + ".mass_kg", "a free object needs a mass > 0");
-  if (!o.fixed && o.shape == "half_space") r.fail(n, p + ".fixed", "a half_space cannot be free");
-  o.stiffness_N_per_m = r.positive(n, p, "stiffness_N_per_m", o.stiffness_N_per_m);
-  o.damping_N_s_per_m = r.nonNegative(n, p, "damping_N_s_per_m", o.damping_N_s_per_m);
-  o.mu = r.nonNegative(n, p, "mu", o.mu);
-  o.material = r.string(n, p, "material", o.material);
-  return o;
+// objects.N: every shape, `name` required (unique), `mu` a number, `material` a label.
+ObjectSchema runObjectSchema() {
+  ObjectSchema schema;
+  schema.shapes = {"half_space", "box", "sphere", "cylinder", "mesh"};
+  schema.optional_keys = {"name", "fixed", "normal", "mass_kg", "mu", "material"};
+  return schema;
 }
 
 ContactPointConfig parseContact(const ConfigReader& r, const YAML::Node& n, const std::string& p) {
@@ -213,7 +192,7 @@ Config parseConfig(const YAML::Node& root, const std::string& source) {
     if (!objs.IsSequence()) r.fail(objs, "objects", "expected a list");
     std::set<std::string> names;
     for (size_t i = 0; i < objs.size(); ++i) {
-      c.objects.push_back(parseObject(r, objs[i], "objects." + std::to_string(i)));
+      c.objects.push_back(parseObjectConfig(r, objs[i], "objects." + std::to_string(i), runObjectSchema()));
       if (!names.insert(c.objects.back().name).second)
         r.fail(objs[i], "objects." + std::to_string(i) + ".name", "duplicate name '" + c.objects.back().name + "'");
     }
@@ -346,11 +325,17 @@ std::string configToJson(const Config& c) {
   kj["mismatch"] = {{"mass_scale", k.mass_scale}, {"length_scale", k.length_scale}};
   j["controller"] = kj;
   ordered_json objs = ordered_json::array();
-  for (const auto& o : c.objects)
-    objs.push_back({{"name", o.name}, {"shape", o.shape}, {"fixed", o.fixed}, {"position_m", o.position_m},
-                    {"rpy_rad", o.rpy_rad}, {"normal", o.normal}, {"size_m", o.size_m}, {"radius_m", o.radius_m},
-                    {"length_m", o.length_m}, {"mass_kg", o.mass_kg}, {"stiffness_N_per_m", o.stiffness_N_per_m},
-                    {"damping_N_s_per_m", o.damping_N_s_per_m}, {"mu", o.mu}, {"material", o.material}});
+  for (const auto& o : c.objects) {
+    ordered_json oj = {{"name", o.name}, {"shape", o.shape}, {"fixed", o.fixed}, {"position_m", o.position_m},
+                       {"rpy_rad", o.rpy_rad}, {"normal", o.normal}, {"size_m", o.size_m}, {"radius_m", o.radius_m},
+                       {"length_m", o.length_m}, {"mass_kg", o.mass_kg}, {"stiffness_N_per_m", o.stiffness_N_per_m},
+                       {"damping_N_s_per_m", o.damping_N_s_per_m}, {"mu", o.mu}, {"material", o.material}};
+    if (o.shape == "mesh") {
+      oj["mesh_file"] = o.mesh_file;
+      oj["mesh_scale_to_m"] = o.mesh_scale_to_m;
+    }
+    objs.push_back(oj);
+  }
   j["objects"] = objs;
   ordered_json cs = ordered_json::array();
   for (const auto& p : c.contacts)

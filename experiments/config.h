@@ -13,6 +13,8 @@
 #include <string>
 #include <vector>
 
+#include "experiments/object_config.h"
+
 namespace handsim {
 
 /// Bad config input: the message names file:line and the key.
@@ -20,8 +22,6 @@ class ConfigError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-using Vec3d = std::array<double, 3>;
 
 struct HandConfig {
   std::string urdf;                 ///< absolute path (resolved against the config's folder)
@@ -56,22 +56,6 @@ struct ControllerConfig {
   double null_space_damping_Nms = 0;        ///< task_space: null-space damping; jacobian_transpose: joint damping
   double mass_scale = 1.0;          ///< model mismatch: controller's masses × this
   double length_scale = 1.0;        ///< model mismatch: controller's joint offsets × this
-};
-
-struct ObjectConfig {
-  std::string name;
-  std::string shape = "half_space";  ///< half_space | box | sphere | cylinder
-  bool fixed = true;
-  Vec3d position_m{0, 0, 0};        ///< config: position_mm
-  Vec3d rpy_rad{0, 0, 0};           ///< config: rpy_deg
-  Vec3d normal{1, 0, 0};            ///< half_space outward normal (into free space), World
-  Vec3d size_m{0, 0, 0};            ///< box full edge lengths (config: size_mm)
-  double radius_m = 0, length_m = 0;
-  double mass_kg = 0;               ///< free objects
-  double stiffness_N_per_m = 1e5;   ///< Ke (seed 002 eq. 11)
-  double damping_N_s_per_m = 0;     ///< Be
-  double mu = 0;                    ///< Coulomb friction coefficient (static = dynamic)
-  std::string material = "metal";
 };
 
 /// The contact law shared by all objects.

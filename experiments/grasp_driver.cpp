@@ -41,6 +41,22 @@ Eigen::Vector3d eig(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
   throw ConfigError(cfg.source + ": " + key + ": " + what);
 }
 
+// object: a solid (no half_space); `material` names a friction-table entry
+// (resolved against the links' materials in build()), no `mu` key.
+ObjectSchema graspObjectSchema() {
+  ObjectSchema schema;
+  schema.defaults.name = "object";
+  schema.defaults.shape = "cylinder";
+  schema.defaults.material = "glass";
+  schema.defaults.stiffness_N_per_m = 2e4;
+  schema.defaults.damping_N_s_per_m = 20;
+  schema.defaults.mass_kg = 0.2;
+  schema.defaults.mu = ContactMaterial{}.mu_static;  // unused: every contact point carries its pair's mu
+  schema.shapes = {"box", "sphere", "cylinder", "mesh"};
+  schema.optional_keys = {"name", "fixed", "mass_kg", "material"};
+  return schema;
+}
+
 }  // namespace
 
 GraspConfig parseGraspConfig(const YAML::Node& root, const std::string& source) {
@@ -73,29 +89,7 @@ GraspConfig parseGraspConfig(const YAML::Node& root, const std::string& source) 
   }
   const YAML::Node o = root["object"];
   if (!o) r.fail(root, "object", "required");
-  r.keys(o, "object", {"name", "shape", "position_mm", "rpy_deg", "size_mm", "radius_mm", "length_mm", "material",
-                       "stiffness_N_per_m", "damping_N_s_per_m", "fixed", "mass_kg"});
-  GraspObjectConfig& ob = c.object;
-  r.str(o, "object", "name", ob.name);
-  r.str(o, "object", "shape", ob.shape);
-  if (ob.shape == "mesh")
-    r.fail(o["shape"], "object.shape", "convex meshes are not supported by the grasp driver yet (box, sphere, cylinder)");
-  if (ob.shape != "box" && ob.shape != "sphere" && ob.shape != "cylinder")
-    r.fail(o["shape"], "object.shape", "'" + ob.shape + "' is not one of: box, sphere, cylinder");
-  r.vec3(o, "object", "position_mm", ob.position_m, kMm);
-  r.vec3(o, "object", "rpy_deg", ob.rpy_rad, kDeg);
-  r.vec3(o, "object", "size_mm", ob.size_m, kMm);
-  r.pos(o, "object", "radius_mm", ob.radius_m, kMm);
-  r.pos(o, "object", "length_mm", ob.length_m, kMm);
-  r.str(o, "object", "material", ob.material);
-  r.pos(o, "object", "stiffness_N_per_m", ob.stiffness_N_per_m);
-  r.nonneg(o, "object", "damping_N_s_per_m", ob.damping_N_s_per_m);
-  r.boolean(o, "object", "fixed", ob.fixed);
-  r.pos(o, "object", "mass_kg", ob.mass_kg);
-  if (ob.shape == "box" && !(ob.size_m[0] > 0 && ob.size_m[1] > 0 && ob.size_m[2] > 0))
-    r.fail(o, "object.size_mm", "required for a box: three edge lengths > 0");
-  if (ob.shape != "box" && !(ob.radius_m > 0)) r.fail(o, "object.radius_mm", "required for a " + ob.shape + ": > 0");
-  if (ob.shape == "cylinder" && !(ob.length_m > 0)) r.fail(o, "object.length_mm", "required for a cylinder: > 0");
+  c.object = parseObjectConfig(r, o, "object", graspObjectSchema());
   if (const YAML::Node p = root["contact_points"]) {
     r.keys(p, "contact_points", {"links", "spacing_mm", "sphere_radius_mm", "faces"});
     r.strings(p, "contact_points", "links", c.contact_links);
@@ -149,37 +143,10 @@ struct GraspSim {
   std::vector<std::string> point_link;  // per contact point
   std::vector<double> point_mu;
   std::vector<std::string> motor_names;
-  double max_radius_m = 0;
+  double max_radius_m = 0;                // rho: largest COG-to-surface distance
+  Eigen::Vector3d p_OCog{0, 0, 0};        // centre of mass of the object in O
   SimTK::State state;
 };
-
-ContactObjectSpec objectSpec(const GraspConfig& cfg) {
-  const GraspObjectConfig& o = cfg.object;
-  ContactObjectSpec s;
-  s.name = o.name;
-  s.shape = objectShapeFromName(o.shape);
-  s.X_WO = SimTK::Transform(rpy(o.rpy_rad), vec(o.position_m));
-  s.box_half_extents_m = vec(o.size_m) / 2;
-  s.radius_m = o.radius_m;
-  s.cylinder_half_length_m = o.length_m / 2;
-  s.material.name = o.material;
-  s.material.stiffness_N_per_m = o.stiffness_N_per_m;
-  s.material.damping_N_s_per_m = o.damping_N_s_per_m;
-  s.free = !o.fixed;
-  s.mass_kg = o.mass_kg;
-  return s;
-}
-
-// rho: largest COG-to-surface distance (COG = O for these uniform solids)
-double maxRadius(const ContactObjectSpec& s) {
-  switch (s.shape) {
-    case ObjectShape::Box: return s.box_half_extents_m.norm();
-    case ObjectShape::Sphere: return s.radius_m;
-    case ObjectShape::Cylinder: return std::hypot(s.radius_m, s.cylinder_half_length_m);
-    case ObjectShape::HalfSpace: break;
-  }
-  return 0;
-}
 
 std::unique_ptr<GraspSim> build(const GraspConfig& cfg) {
   auto sim = std::make_unique<GraspSim>();
@@ -249,8 +216,9 @@ std::unique_ptr<GraspSim> build(const GraspConfig& cfg) {
   }
   if (points.empty()) fail(cfg, "contact_points.links", "no collision geometry on the listed links");
 
-  const ContactObjectSpec obj = objectSpec(cfg);
-  sim->max_radius_m = maxRadius(obj);
+  const ContactObjectSpec obj = toContactObjectSpec(cfg.object);
+  sim->max_radius_m = objectMaxRadius(obj);
+  sim->p_OCog = eig(objectCenterOfMass(obj));
   ContactOptions co;
   co.friction_transition_velocity_m_per_s = cfg.friction_transition_velocity_m_per_s;
   try {
@@ -320,7 +288,7 @@ std::unique_ptr<GraspSim> build(const GraspConfig& cfg) {
       if (c.kind != CollisionShape::Kind::Box) continue;
       const SimTK::Transform X_WG = model.matter().getMobilizedBody(model.link(l.name).mobod).getBodyTransform(sim->state) *
                                     model.link(l.name).X_BL * c.X_LG;
-      const SimTK::Vec3 p_G = ~X_WG * obj.X_WO.p();
+      const SimTK::Vec3 p_G = ~X_WG * (obj.X_WO * objectCenterOfMass(obj));
       if (std::abs(p_G[0]) < c.box_size_m[0] / 2 && std::abs(p_G[1]) < c.box_size_m[1] / 2 &&
           std::abs(p_G[2]) < c.box_size_m[2] / 2)
         fail(cfg, "object.position_mm", "the object overlaps the hand at start: its centre is inside link '" + l.name + "'");
@@ -382,7 +350,7 @@ GraspOutcome runGrasp(const GraspConfig& cfg, const std::string& out_dir) {
   std::unique_ptr<GraspSim> sim = build(cfg);
   HandModel& model = *sim->model;
   const auto& joints = model.joints();
-  const Eigen::Vector3d p_OCog(0, 0, 0);
+  const Eigen::Vector3d p_OCog = sim->p_OCog;
 
   fs::create_directories(out_dir);
   for (const char* stale : {"meta.json", "trajectory.csv", "grasp.csv", "contacts.csv", "quality.json", "gws_force.json",
@@ -485,7 +453,7 @@ GraspOutcome runGrasp(const GraspConfig& cfg, const std::string& out_dir) {
   qj["degenerate_reason"] = gws.quality.degenerate_reason;
   qj["cone_edges"] = cfg.cone_edges;
   qj["max_radius_m"] = sim->max_radius_m;
-  qj["cog_O_m"] = {0, 0, 0};
+  qj["cog_O_m"] = {p_OCog[0], p_OCog[1], p_OCog[2]};
   ordered_json cj = ordered_json::array();
   for (const auto& k : out.final_contacts)
     cj.push_back({{"link", k.link}, {"point", k.point}, {"p_O_m", {k.p_O[0], k.p_O[1], k.p_O[2]}},

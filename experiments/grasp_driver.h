@@ -19,26 +19,14 @@
 
 namespace handsim {
 
-struct GraspObjectConfig {
-  std::string name = "object";
-  std::string shape = "cylinder";        ///< box | sphere | cylinder
-  Vec3d position_m{0, 0, 0};             ///< config: position_mm, World
-  Vec3d rpy_rad{0, 0, 0};                ///< config: rpy_deg
-  Vec3d size_m{0, 0, 0};                 ///< box full edges (size_mm)
-  double radius_m = 0, length_m = 0;     ///< radius_mm, length_mm (cylinder along z_O)
-  std::string material = "glass";
-  double stiffness_N_per_m = 2e4, damping_N_s_per_m = 20;
-  bool fixed = true;
-  double mass_kg = 0.2;
-};
-
 struct GraspConfig {
   std::string source;
   HandConfig hand;                                  ///< urdf, base pose, gravity, limits (as `run`)
   std::string friction_table;                       ///< materials.table (default contact/materials.yaml)
   std::string link_material = "rubber";             ///< materials.links_default
   std::map<std::string, std::string> link_materials;  ///< materials.links: per link
-  GraspObjectConfig object;
+  ObjectConfig object;                              ///< object: box | sphere | cylinder | mesh (defaults: name
+                                                    ///< "object", cylinder, glass, Ke 2e4, Be 20, 0.2 kg)
   std::vector<std::string> contact_links;           ///< contact_points.links (empty: every link with geometry)
   double spacing_m = 0.015, sphere_radius_m = 0.001;
   std::vector<std::string> faces{"+z"};

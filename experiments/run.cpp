@@ -82,29 +82,6 @@ double perJointValue(const Config& cfg, const PerJoint& pj, const std::string& k
   return it == pj.by_joint.end() ? fallback : it->second;
 }
 
-ContactObjectSpec objectSpec(const ObjectConfig& o) {
-  ContactObjectSpec s;
-  s.name = o.name;
-  s.shape = objectShapeFromName(o.shape == "half_space" ? "halfspace" : o.shape);
-  s.free = !o.fixed;
-  s.mass_kg = o.mass_kg > 0 ? o.mass_kg : s.mass_kg;
-  s.material.name = o.material;
-  s.material.stiffness_N_per_m = o.stiffness_N_per_m;
-  s.material.damping_N_s_per_m = o.damping_N_s_per_m;
-  s.material.mu_static = s.material.mu_dynamic = o.mu;
-  if (o.shape == "half_space") {
-    // a half-space through position with outward normal n: z_O = n
-    const SimTK::Vec3 n = vec(o.normal);
-    s.X_WO = SimTK::Transform(SimTK::Rotation(SimTK::UnitVec3(n), SimTK::ZAxis), vec(o.position_m));
-  } else {
-    s.X_WO = SimTK::Transform(rpy(o.rpy_rad), vec(o.position_m));
-  }
-  s.box_half_extents_m = vec(o.size_m) / 2;
-  s.radius_m = o.radius_m;
-  s.cylinder_half_length_m = o.length_m / 2;
-  return s;
-}
-
 // The fingertip path of a Cartesian controller: from where the tip starts to the target.
 std::shared_ptr<const CartesianReference> cartesianPath(const ControllerConfig& k, const SimTK::Vec3& p0_W) {
   const SimTK::Vec3 pf_W = vec(*k.target_xyz_m);
@@ -219,7 +196,7 @@ std::unique_ptr<Experiment> build(const Config& cfg) {
   // Contacts.
   if (!cfg.objects.empty()) {
     std::vector<ContactObjectSpec> objs;
-    for (const auto& o : cfg.objects) objs.push_back(objectSpec(o));
+    for (const auto& o : cfg.objects) objs.push_back(toContactObjectSpec(o));
     std::vector<ContactPointSpec> pts;
     for (const auto& c : cfg.contacts) {
       try {

@@ -38,6 +38,21 @@ SimTK::Rotation rpy(const Vec3d& r) {
   throw ConfigError(cfg.source + ": " + key + ": " + what);
 }
 
+// object: one fixed solid named "object", its own mu; the contact-point keys are teleop's.
+ObjectSchema teleopObjectSchema() {
+  ObjectSchema schema;
+  schema.defaults.name = "object";
+  schema.defaults.material = "object";
+  schema.defaults.shape = "cylinder";
+  schema.defaults.stiffness_N_per_m = 2e4;
+  schema.defaults.damping_N_s_per_m = 20;
+  schema.defaults.mu = 0.5;
+  schema.shapes = {"box", "sphere", "cylinder", "mesh"};
+  schema.optional_keys = {"mu"};
+  schema.caller_keys = {"contact_links", "spacing_mm", "sphere_radius_mm"};
+  return schema;
+}
+
 constexpr BarrettFinger kFingers[3] = {BarrettFinger::F1, BarrettFinger::F2, BarrettFinger::F3};
 const char* kFingerKey[3] = {"f1", "f2", "f3"};
 
@@ -91,27 +106,11 @@ TeleopConfig parseTeleopConfig(const YAML::Node& root, const std::string& source
     c.torque_limits = lim == "urdf";
   }
   if (const YAML::Node o = root["object"]) {
-    r.keys(o, "object", {"shape", "position_mm", "rpy_deg", "size_mm", "radius_mm", "length_mm", "stiffness_N_per_m",
-                         "damping_N_s_per_m", "mu", "contact_links", "spacing_mm", "sphere_radius_mm"});
     TeleopObjectConfig ob;
-    r.str(o, "object", "shape", ob.shape);
-    if (ob.shape != "box" && ob.shape != "sphere" && ob.shape != "cylinder")
-      r.fail(o["shape"], "object.shape", "'" + ob.shape + "' is not one of: box, sphere, cylinder");
-    r.vec3(o, "object", "position_mm", ob.position_m, kMm);
-    r.vec3(o, "object", "rpy_deg", ob.rpy_rad, kDeg);
-    r.vec3(o, "object", "size_mm", ob.size_m, kMm);
-    r.pos(o, "object", "radius_mm", ob.radius_m, kMm);
-    r.pos(o, "object", "length_mm", ob.length_m, kMm);
-    r.pos(o, "object", "stiffness_N_per_m", ob.stiffness_N_per_m);
-    r.nonneg(o, "object", "damping_N_s_per_m", ob.damping_N_s_per_m);
-    r.nonneg(o, "object", "mu", ob.mu);
+    ob.object = parseObjectConfig(r, o, "object", teleopObjectSchema());
     r.strings(o, "object", "contact_links", ob.contact_links);
     r.pos(o, "object", "spacing_mm", ob.spacing_m, kMm);
     r.pos(o, "object", "sphere_radius_mm", ob.sphere_radius_m, kMm);
-    if (ob.shape == "box" && !(ob.size_m[0] > 0 && ob.size_m[1] > 0 && ob.size_m[2] > 0))
-      r.fail(o, "object.size_mm", "required for a box: three edge lengths > 0");
-    if (ob.shape != "box" && !(ob.radius_m > 0)) r.fail(o, "object.radius_mm", "required for a " + ob.shape + ": > 0");
-    if (ob.shape == "cylinder" && !(ob.length_m > 0)) r.fail(o, "object.length_mm", "required for a cylinder: > 0");
     c.object = ob;
   }
   if (const YAML::Node i = root["integrator"]) {
@@ -259,17 +258,7 @@ TeleopOutcome runTeleop(const TeleopConfig& cfg, const std::string& out_dir) {
   std::unique_ptr<ContactModel> contacts;
   if (cfg.object) {
     const TeleopObjectConfig& o = *cfg.object;
-    ContactObjectSpec s;
-    s.name = "object";
-    s.shape = objectShapeFromName(o.shape);
-    s.X_WO = SimTK::Transform(rpy(o.rpy_rad), vec(o.position_m));
-    s.box_half_extents_m = vec(o.size_m) / 2;
-    s.radius_m = o.radius_m;
-    s.cylinder_half_length_m = o.length_m / 2;
-    s.material.name = "object";
-    s.material.stiffness_N_per_m = o.stiffness_N_per_m;
-    s.material.damping_N_s_per_m = o.damping_N_s_per_m;
-    s.material.mu_static = s.material.mu_dynamic = o.mu;
+    const ContactObjectSpec s = toContactObjectSpec(o.object);
     std::vector<std::string> links = o.contact_links;
     if (links.empty())
       for (const auto& l : desc.links)
@@ -435,7 +424,7 @@ TeleopOutcome runTeleop(const TeleopConfig& cfg, const std::string& out_dir) {
                         {"torque_limits", cfg.torque_limits ? "urdf" : "none"}};
   meta["force_display_scale"] = cfg.force_display_scale;
   meta["force_moment_arm_m"] = cfg.force_moment_arm_m;
-  meta["object"] = cfg.object ? cfg.object->shape : "none";
+  meta["object"] = cfg.object ? cfg.object->object.shape : "none";
   meta["samples"] = out.samples;
   meta["max_tip_error_at_via_points_m"] = out.max_tip_error_at_frames_m;
   meta["max_joint_error_rad"] = out.max_joint_error_rad;

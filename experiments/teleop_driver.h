@@ -20,13 +20,11 @@
 
 namespace handsim {
 
+/// The optional object: a fixed solid (experiments/object_config.h: box | sphere |
+/// cylinder | mesh; defaults cylinder, Ke 2e4, Be 20, mu 0.5; no name, fixed,
+/// mass or material keys) and the contact points that touch it.
 struct TeleopObjectConfig {
-  std::string shape = "cylinder";        ///< box | sphere | cylinder, fixed to World
-  Vec3d position_m{0, 0, 0};             ///< config: position_mm, World
-  Vec3d rpy_rad{0, 0, 0};                ///< config: rpy_deg
-  Vec3d size_m{0, 0, 0};                 ///< box full edges (size_mm)
-  double radius_m = 0, length_m = 0;     ///< radius_mm, length_mm (cylinder along z_O)
-  double stiffness_N_per_m = 2e4, damping_N_s_per_m = 20, mu = 0.5;
+  ObjectConfig object;
   std::vector<std::string> contact_links;  ///< links whose collision shapes touch it (empty: all)
   double spacing_m = 0.015, sphere_radius_m = 0.001;
 };

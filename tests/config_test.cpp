@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <fstream>
+
+#include "contact/convex_mesh.h"
 
 using namespace handsim;
 
@@ -144,4 +147,45 @@ TEST(Config, AbsurdSampleCountIsRefusedWithTheEstimatedSize) {
   EXPECT_NE(e.find("GB"), std::string::npos) << e;
   // just under the limit is accepted
   EXPECT_EQ(errorOf(kHand + "duration_s: 1\nsample_interval_s: 1.0e-6\n"), "");
+}
+
+TEST(Config, MeshObjectLoadsItsHullRelativeToTheConfig) {
+  // mesh_file relative to the config's folder; mesh_scale_to_m defaults to 0.001 (file in mm)
+  const std::string mesh = std::string(HANDSIM_TEST_DATA_DIR) + "/meshes/box_20x30x40.obj";
+  const std::string rel = std::filesystem::relative(mesh, testing::TempDir()).string();
+  TempConfig c(kHand + "objects:\n  - name: block\n    shape: mesh\n    mesh_file: " + rel +
+               "\n    position_mm: [80, 0, 0]\ncontacts:\n  - link: tip\n");
+  const Config cfg = loadConfig(c.path);
+  ASSERT_EQ(cfg.objects.size(), 1u);
+  const ObjectConfig& o = cfg.objects[0];
+  EXPECT_EQ(o.shape, "mesh");
+  EXPECT_DOUBLE_EQ(o.mesh_scale_to_m, 1e-3);
+  EXPECT_EQ(std::filesystem::path(o.mesh_file), std::filesystem::weakly_canonical(mesh));
+  ASSERT_TRUE(o.mesh);
+  EXPECT_EQ(o.mesh->normals_O.size(), 6u);
+  EXPECT_NEAR(o.mesh->volume_m3, 0.02 * 0.03 * 0.04, 1e-18);  // 24 cm³
+  EXPECT_NE(configToJson(cfg).find("\"mesh_file\""), std::string::npos);
+}
+
+TEST(Config, BadMeshObjectNamesTheKeyAndLine) {
+  const std::string dir = std::string(HANDSIM_TEST_DATA_DIR) + "/meshes/";
+  const std::string empty =
+      errorOf(kHand + "objects:\n  - name: b\n    shape: mesh\n    mesh_file: " + dir + "empty.obj\ncontacts:\n  - link: tip\n");
+  EXPECT_NE(empty.find(".config_test_tmp.yaml:6: objects.0.mesh_file: "), std::string::npos) << empty;
+  EXPECT_NE(empty.find("empty.obj"), std::string::npos) << empty;
+  EXPECT_NE(empty.find("no vertices"), std::string::npos) << empty;
+  const std::string bad = errorOf(kHand + "objects:\n  - name: b\n    shape: mesh\n    mesh_file: " + dir +
+                                  "bad_line.obj\ncontacts:\n  - link: tip\n");
+  EXPECT_NE(bad.find("objects.0.mesh_file: "), std::string::npos) << bad;
+  EXPECT_NE(bad.find("bad_line.obj:4:"), std::string::npos) << bad;
+  const std::string none = errorOf(kHand + "objects:\n  - name: b\n    shape: mesh\ncontacts:\n  - link: tip\n");
+  EXPECT_NE(none.find("objects.0.mesh_file: required"), std::string::npos) << none;
+  const std::string missing =
+      errorOf(kHand + "objects:\n  - name: b\n    shape: mesh\n    mesh_file: nope.stl\ncontacts:\n  - link: tip\n");
+  EXPECT_NE(missing.find("objects.0.mesh_file: file not found"), std::string::npos) << missing;
+  const std::string scale = errorOf(kHand + "objects:\n  - name: b\n    shape: mesh\n    mesh_file: " + dir +
+                                    "box_20x30x40.obj\n    mesh_scale_to_m: 0\ncontacts:\n  - link: tip\n");
+  EXPECT_NE(scale.find("objects.0.mesh_scale_to_m: must be > 0"), std::string::npos) << scale;
+  const std::string typo = errorOf(kHand + "objects:\n  - name: b\n    shape: mesh\n    mesh_flie: x.obj\ncontacts:\n  - link: tip\n");
+  EXPECT_NE(typo.find("did you mean 'mesh_file'"), std::string::npos) << typo;
 }

@@ -201,3 +201,61 @@ TEST(GraspDriver, BadInputNamesTheKey) {
 
 }  // namespace
 }  // namespace handsim
+
+namespace handsim {
+namespace {
+
+// The same 90 x 90 x 120 mm box as `shape: box` and as `shape: mesh` from a file
+// whose origin is a corner (centre of mass at (45, 45, 60) mm in O): placed so
+// both occupy the same space, the grasps must agree, which holds only if the
+// driver takes torques about the true COG (not about O).
+constexpr double kSameGraspEpsilonTol = 1e-6;
+constexpr double kGraspWallTimeLimit_s = 30;
+
+YAML::Node boxObjectConfig(bool as_mesh) {
+  YAML::Node root = YAML::LoadFile(kConfig);
+  YAML::Node o;
+  o["name"] = "block";
+  o["rpy_deg"] = std::vector<double>{0, 90, 0};  // z_O along World x
+  if (as_mesh) {
+    o["shape"] = "mesh";
+    o["mesh_file"] = "../data/meshes/box_90x90x120_corner.obj";  // relative to the config
+    // centre (0, 0, 58) mm minus R_WO (45, 45, 60) mm, R_WO = Ry(90°): (x, y, z) -> (z, y, -x)
+    o["position_mm"] = std::vector<double>{-60, -45, 103};
+  } else {
+    o["shape"] = "box";
+    o["size_mm"] = std::vector<double>{90, 90, 120};
+    o["position_mm"] = std::vector<double>{0, 0, 58};
+  }
+  o["material"] = "glass";
+  o["stiffness_N_per_m"] = 20000;
+  o["damping_N_s_per_m"] = 20;
+  o["fixed"] = true;
+  root["object"] = o;
+  root["duration_s"] = 0.5;
+  return root;
+}
+
+TEST(GraspDriver, BoxAndTheSameBoxAsAnOffsetMeshGiveTheSameGrasp) {
+  const std::string box_dir = tempDir("box"), mesh_dir = tempDir("box_mesh");
+  const GraspOutcome box = runGrasp(parseGraspConfig(boxObjectConfig(false), kConfig), box_dir);
+  const GraspOutcome mesh = runGrasp(parseGraspConfig(boxObjectConfig(true), kConfig), mesh_dir);
+  ASSERT_TRUE(box.ok) << box.reason;
+  ASSERT_TRUE(mesh.ok) << mesh.reason;
+  EXPECT_LT(box.wall_time_s, kGraspWallTimeLimit_s);
+  EXPECT_LT(mesh.wall_time_s, kGraspWallTimeLimit_s);
+  ASSERT_GT(box.final_contacts.size(), 0u);
+  EXPECT_EQ(mesh.final_contacts.size(), box.final_contacts.size());
+  EXPECT_EQ(mesh.final_quality.force_closure, box.final_quality.force_closure);
+  EXPECT_NEAR(mesh.final_quality.epsilon, box.final_quality.epsilon, kSameGraspEpsilonTol);
+  EXPECT_NEAR(mesh.final_quality.volume, box.final_quality.volume, kSameGraspEpsilonTol);
+  // quality.json reports the mesh's COG in O (m) and the same torque scale rho
+  const nlohmann::json qb = nlohmann::json::parse(readFile((fs::path(box_dir) / "quality.json").string()));
+  const nlohmann::json qm = nlohmann::json::parse(readFile((fs::path(mesh_dir) / "quality.json").string()));
+  const double cog_mm[3] = {45, 45, 60};
+  for (int i = 0; i < 3; ++i) EXPECT_NEAR(qm["cog_O_m"][i].get<double>(), cog_mm[i] * 1e-3, 1e-12);
+  EXPECT_NEAR(qm["max_radius_m"].get<double>(), qb["max_radius_m"].get<double>(), 1e-12);
+}
+
+}  // namespace
+}  // namespace handsim
