@@ -205,10 +205,11 @@ TEST(GraspDriver, BadInputNamesTheKey) {
 namespace handsim {
 namespace {
 
-// The same 90 x 90 x 120 mm box as `shape: box` and as `shape: mesh` from a file
-// whose origin is a corner (centre of mass at (45, 45, 60) mm in O): placed so
+// The same 70 x 50 x 120 mm box as `shape: box` and as `shape: mesh` from a file
+// whose origin is a corner (centre of mass at (35, 25, 60) mm in O): placed so
 // both occupy the same space, the grasps must agree, which holds only if the
-// driver takes torques about the true COG (not about O).
+// driver takes torques about the true COG (not about O). The fingers close on
+// the 50 mm sides: a force-closure grasp (ε ≈ 0.24).
 constexpr double kSameGraspEpsilonTol = 1e-6;
 constexpr double kGraspWallTimeLimit_s = 30;
 
@@ -219,12 +220,12 @@ YAML::Node boxObjectConfig(bool as_mesh) {
   o["rpy_deg"] = std::vector<double>{0, 90, 0};  // z_O along World x
   if (as_mesh) {
     o["shape"] = "mesh";
-    o["mesh_file"] = "../data/meshes/box_90x90x120_corner.obj";  // relative to the config
-    // centre (0, 0, 58) mm minus R_WO (45, 45, 60) mm, R_WO = Ry(90°): (x, y, z) -> (z, y, -x)
-    o["position_mm"] = std::vector<double>{-60, -45, 103};
+    o["mesh_file"] = "../data/meshes/box_70x50x120_corner.obj";  // relative to the config
+    // centre (0, 0, 58) mm minus R_WO (35, 25, 60) mm, R_WO = Ry(90°): (x, y, z) -> (z, y, -x)
+    o["position_mm"] = std::vector<double>{-60, -25, 93};
   } else {
     o["shape"] = "box";
-    o["size_mm"] = std::vector<double>{90, 90, 120};
+    o["size_mm"] = std::vector<double>{70, 50, 120};
     o["position_mm"] = std::vector<double>{0, 0, 58};
   }
   o["material"] = "glass";
@@ -232,7 +233,7 @@ YAML::Node boxObjectConfig(bool as_mesh) {
   o["damping_N_s_per_m"] = 20;
   o["fixed"] = true;
   root["object"] = o;
-  root["duration_s"] = 0.5;
+  root["duration_s"] = 1.5;  // contact at ~0.7 s; the whole run takes ~0.2 s of wall time
   return root;
 }
 
@@ -246,13 +247,14 @@ TEST(GraspDriver, BoxAndTheSameBoxAsAnOffsetMeshGiveTheSameGrasp) {
   EXPECT_LT(mesh.wall_time_s, kGraspWallTimeLimit_s);
   ASSERT_GT(box.final_contacts.size(), 0u);
   EXPECT_EQ(mesh.final_contacts.size(), box.final_contacts.size());
+  EXPECT_TRUE(box.final_quality.force_closure) << box.final_quality.degenerate_reason;
   EXPECT_EQ(mesh.final_quality.force_closure, box.final_quality.force_closure);
   EXPECT_NEAR(mesh.final_quality.epsilon, box.final_quality.epsilon, kSameGraspEpsilonTol);
   EXPECT_NEAR(mesh.final_quality.volume, box.final_quality.volume, kSameGraspEpsilonTol);
   // quality.json reports the mesh's COG in O (m) and the same torque scale rho
   const nlohmann::json qb = nlohmann::json::parse(readFile((fs::path(box_dir) / "quality.json").string()));
   const nlohmann::json qm = nlohmann::json::parse(readFile((fs::path(mesh_dir) / "quality.json").string()));
-  const double cog_mm[3] = {45, 45, 60};
+  const double cog_mm[3] = {35, 25, 60};
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(qm["cog_O_m"][i].get<double>(), cog_mm[i] * 1e-3, 1e-12);
   EXPECT_NEAR(qm["max_radius_m"].get<double>(), qb["max_radius_m"].get<double>(), 1e-12);
 }

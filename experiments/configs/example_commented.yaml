@@ -30,7 +30,7 @@ controller:
     length_scale: 1.0
 objects:                       # rigid objects (optional)
   - name: wall
-    shape: half_space          # half_space | box | sphere | cylinder
+    shape: half_space          # half_space | box | sphere | cylinder | mesh
     fixed: true                # false: a free body (not for half_space), needs mass_kg
     position_mm: [80, 0, 0]
     normal: [-1, 0, 0]         # half_space: outward normal (towards the hand)
@@ -38,6 +38,8 @@ objects:                       # rigid objects (optional)
     size_mm: [0, 0, 0]         # box edge lengths
     radius_mm: 0               # sphere/cylinder
     length_mm: 0               # cylinder (along its z)
+    # mesh_file: ../data/meshes/box_70x50x120_corner.obj   # shape mesh: OBJ/STL, convex hull of its vertices
+    # mesh_scale_to_m: 0.001   # shape mesh: file units to metres (0.001: file in mm)
     mass_kg: 0
     stiffness_N_per_m: 1.0e5   # Ke (seed 002 eq. 11)
     damping_N_s_per_m: 0       # Be

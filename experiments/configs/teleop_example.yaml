@@ -22,7 +22,7 @@ controller:                      # joint computed torque (seed 002 eqs. 14-16) o
   zeta: 1
   torque_limits: none            # none | urdf (saturate at the URDF effort)
 # object:                        # optional fixed object the fingers may touch
-#   shape: cylinder              # box | sphere | cylinder
+#   shape: cylinder              # box | sphere | cylinder | mesh (mesh_file: OBJ/STL, mesh_scale_to_m: 0.001)
 #   position_mm: [0, 0, 120]
 #   rpy_deg: [0, 90, 0]
 #   radius_mm: 30
