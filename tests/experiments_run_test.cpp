@@ -230,3 +230,39 @@ TEST(ExperimentsRun, AbsurdSampleCountIsRefusedBeforeWriting) {
   EXPECT_NE(r.out.find("estimated trajectory.csv"), std::string::npos) << r.out;
   EXPECT_FALSE(fs::exists(dir + "/out"));
 }
+
+TEST(ExperimentsRun, WallBoxAndMeshBlockGiveTheSameImpact) {
+  // The paper's wall at xe = 62 mm, as a half-space, as a 200 x 300 x 400 mm box with its
+  // -x face at xe, and as the same box from a mesh file (the 20 x 30 x 40 mm test box read
+  // with mesh_scale_to_m 0.01): the tip only meets the face, where the mesh distance is
+  // exact, so the impact is the same.
+  constexpr double kSameImpactRelTol = 1e-6;
+  const std::string path = test::shippedConfig("barrett_paper_contact.yaml");
+  auto run = [&](const std::string& shape) {
+    YAML::Node root = readConfigYaml(path);
+    root["duration_s"] = 0.08;
+    if (shape != "half_space") {
+      YAML::Node o;
+      o["name"] = "wall";
+      o["shape"] = shape;
+      o["position_mm"] = std::vector<double>{162, 0, 0};
+      if (shape == "box") o["size_mm"] = std::vector<double>{200, 300, 400};
+      if (shape == "mesh") {
+        o["mesh_file"] = std::string(HANDSIM_TEST_DATA_DIR) + "/meshes/box_20x30x40.obj";
+        o["mesh_scale_to_m"] = 0.01;
+      }
+      o["stiffness_N_per_m"] = 1.0e7;
+      o["damping_N_s_per_m"] = 50;
+      root["objects"][0] = o;
+    }
+    const std::string out = test::freshDir(shape);
+    const RunOutcome oc = runExperiment(parseConfig(root, path), out);
+    EXPECT_TRUE(oc.ok) << shape << ": " << oc.reason;
+    return oc;
+  };
+  const RunOutcome wall = run("half_space"), box = run("box"), mesh = run("mesh");
+  EXPECT_GT(wall.metrics.peak_fn_N, 100.0);
+  EXPECT_NEAR(box.metrics.peak_fn_N, wall.metrics.peak_fn_N, kSameImpactRelTol * wall.metrics.peak_fn_N);
+  EXPECT_NEAR(mesh.metrics.peak_fn_N, box.metrics.peak_fn_N, kSameImpactRelTol * box.metrics.peak_fn_N);
+  EXPECT_NEAR(mesh.metrics.t_peak_s, box.metrics.t_peak_s, 1e-9);
+}

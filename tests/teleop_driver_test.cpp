@@ -14,6 +14,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "contact/convex_mesh.h"
 #include "experiments_test_util.h"
 
 namespace fs = std::filesystem;
@@ -235,6 +236,30 @@ TEST(TeleopDriver, BadRecordingNamesLineAndColumn) {
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("b.csv:1: thumb_proximal_deg: missing column"), std::string::npos) << e.what();
+  }
+}
+
+TEST(TeleopDriver, MeshObjectIsParsedByTheSharedObjectParser) {
+  // shape: mesh with a file relative to the config; the teleop defaults (Ke 2e4, mu 0.5) stay
+  YAML::Node root = YAML::LoadFile(kConfig);
+  root["object"]["shape"] = "mesh";
+  root["object"]["mesh_file"] = "../data/meshes/box_70x50x120_corner.obj";
+  root["object"]["contact_links"] = std::vector<std::string>{"f1_link3"};
+  const TeleopConfig cfg = parseTeleopConfig(root, kConfig);
+  ASSERT_TRUE(cfg.object);
+  EXPECT_EQ(cfg.object->object.shape, "mesh");
+  ASSERT_TRUE(cfg.object->object.mesh);
+  EXPECT_EQ(cfg.object->object.mesh->vertices_O.size(), 8u);
+  EXPECT_DOUBLE_EQ(cfg.object->object.mu, 0.5);
+  EXPECT_DOUBLE_EQ(cfg.object->object.stiffness_N_per_m, 2e4);
+  EXPECT_EQ(cfg.object->contact_links, std::vector<std::string>{"f1_link3"});
+  root["object"]["mesh_file"] = std::string(HANDSIM_TEST_DATA_DIR) + "/meshes/coplanar.obj";
+  try {
+    parseTeleopConfig(root, kConfig);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("object.mesh_file: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("coplanar"), std::string::npos) << e.what();
   }
 }
 
