@@ -6,6 +6,7 @@
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <cstdlib>
 #include <stdexcept>
 
 namespace handsim::cvode {
@@ -114,7 +115,10 @@ Solver::Flag Solver::advance(double tout, double& t, double* y) {
   for (int i = 0; i < m.problem.n; ++i) y[i] = py[i];
   if (flag < 0) {
     CVodeGetCurrentTime(m.mem, &t);
-    m.error = CVodeGetReturnFlagName(flag);
+    // CVodeGetReturnFlagName mallocs its result: the caller frees it
+    char* name = CVodeGetReturnFlagName(flag);
+    m.error = name ? name : "unknown CVODE flag " + std::to_string(flag);
+    std::free(name);
     if (!m.cvode_msg.empty()) m.error += " (" + m.cvode_msg + ")";
     return Flag::Failure;
   }
