@@ -247,7 +247,8 @@ ConvexMesh convexHullOf(const std::vector<SimTK::Vec3>& points, const std::strin
   r /= static_cast<double>(mesh.vertices_O.size());
   double volume = 0;
   SimTK::Vec3 first_moment(0);       // ∫ q dV, q = p − r
-  SimTK::Mat33 second_moment(0);     // ∫ q qᵀ dV
+  // ∫ q qᵀ dV (zeroed row by row: Mat33(0) trips GCC 12's -Warray-bounds inside Simbody's Vec.h)
+  SimTK::Mat33 second_moment(SimTK::Row3(0), SimTK::Row3(0), SimTK::Row3(0));
   for (const auto& t : mesh.triangles) {
     const SimTK::Vec3 a = mesh.vertices_O[t[0]] - r, b = mesh.vertices_O[t[1]] - r, c = mesh.vertices_O[t[2]] - r;
     const double vol = SimTK::dot(a, SimTK::cross(b, c)) / 6;  // > 0 for outward (CCW) triangles
@@ -261,7 +262,8 @@ ConvexMesh convexHullOf(const std::vector<SimTK::Vec3>& points, const std::strin
   mesh.centroid_O = r + q_com;
   // about O: ∫ p pᵀ = ∫ q qᵀ + r (∫q)ᵀ + (∫q) rᵀ + V r rᵀ; I = tr(S) 1 − S, per unit mass / V
   const SimTK::Mat33 S = (second_moment + r * ~first_moment + first_moment * ~r + volume * (r * ~r)) / volume;
-  const SimTK::Mat33 I = (S(0, 0) + S(1, 1) + S(2, 2)) * SimTK::Mat33(1) - S;
+  SimTK::Mat33 I = -S;
+  for (int k = 0; k < 3; ++k) I(k, k) += S(0, 0) + S(1, 1) + S(2, 2);
   mesh.unit_inertia_O = SimTK::Inertia(SimTK::SymMat33(I(0, 0), I(1, 0), I(1, 1), I(2, 0), I(2, 1), I(2, 2)));
   for (const SimTK::Vec3& p : mesh.vertices_O) mesh.max_radius_m = std::max(mesh.max_radius_m, (p - mesh.centroid_O).norm());
   return mesh;
