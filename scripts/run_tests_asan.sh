@@ -5,6 +5,8 @@
 # code, listed with the reason in scripts/sanitizer/*.supp.
 # -Wno-maybe-uninitialized (preset): GCC 12 false positives inside libstdc++'s
 # <regex> under -fsanitize (std::function in _NFA::_M_insert_repeat).
+# -Wno-array-bounds (preset): GCC 12 false positives inside Simbody's Vec.h/Row.h
+# (strided diagonal/row views of a Mat33) under -fsanitize at -O2.
 # Excluded: `plots` (Python/matplotlib only, no handsim code runs under the
 # sanitizers there; the Release run covers it).
 set -euo pipefail
