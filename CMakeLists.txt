@@ -80,7 +80,9 @@ execute_process(COMMAND git rev-parse --short HEAD
 if(NOT HANDSIM_GIT_REV)
   set(HANDSIM_GIT_REV "unknown")
 endif()
-target_compile_definitions(handsim PUBLIC HANDSIM_GIT_REV="${HANDSIM_GIT_REV}")
+# only on the files that write it: a new revision recompiles these, not the whole library
+set_source_files_properties(experiments/run.cpp experiments/grasp_driver.cpp experiments/teleop_driver.cpp
+  experiments/main.cpp PROPERTIES COMPILE_DEFINITIONS "HANDSIM_GIT_REV=\"${HANDSIM_GIT_REV}\"")
 
 add_executable(handsim_cli experiments/main.cpp)
 set_target_properties(handsim_cli PROPERTIES OUTPUT_NAME handsim)
