@@ -44,15 +44,10 @@ Eigen::Vector3d eig(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
 // object: a solid (no half_space); `material` names a friction-table entry
 // (resolved against the links' materials in build()), no `mu` key.
 ObjectSchema graspObjectSchema() {
-  ObjectSchema schema;
-  schema.defaults.name = "object";
-  schema.defaults.shape = "cylinder";
+  ObjectSchema schema = solidObjectSchema();
   schema.defaults.material = "glass";
-  schema.defaults.stiffness_N_per_m = 2e4;
-  schema.defaults.damping_N_s_per_m = 20;
   schema.defaults.mass_kg = 0.2;
   schema.defaults.mu = ContactMaterial{}.mu_static;  // unused: every contact point carries its pair's mu
-  schema.shapes = {"box", "sphere", "cylinder", "mesh"};
   schema.optional_keys = {"name", "fixed", "mass_kg", "material"};
   return schema;
 }

@@ -82,6 +82,16 @@ ObjectConfig parseObjectConfig(const ConfigReader& r, const YAML::Node& n, const
   return o;
 }
 
+ObjectSchema solidObjectSchema() {
+  ObjectSchema schema;
+  schema.defaults.name = "object";
+  schema.defaults.shape = "cylinder";
+  schema.defaults.stiffness_N_per_m = 2e4;
+  schema.defaults.damping_N_s_per_m = 20;
+  schema.shapes = {"box", "sphere", "cylinder", "mesh"};
+  return schema;
+}
+
 ContactObjectSpec toContactObjectSpec(const ObjectConfig& o) {
   ContactObjectSpec s;
   s.name = o.name;

@@ -52,6 +52,11 @@ struct ObjectSchema {
   std::vector<std::string> caller_keys;    ///< accepted, left for the caller to parse (teleop's contact_links, ...)
 };
 
+/// The schema shared by the single-object sections (grasp, teleop): a solid
+/// named "object" (box | sphere | cylinder | mesh, default cylinder), Ke = 2e4 N/m,
+/// Be = 20 N s/m; callers add their keys and defaults.
+ObjectSchema solidObjectSchema();
+
 /// Parses the object mapping `n` at dotted path `path` (e.g. "objects.0",
 /// "object") and, for shape mesh, loads the convex hull of mesh_file
 /// (contact/convex_mesh.h). Throws ConfigError "file:line: path.key: what" on an

@@ -40,14 +40,9 @@ SimTK::Rotation rpy(const Vec3d& r) {
 
 // object: one fixed solid named "object", its own mu; the contact-point keys are teleop's.
 ObjectSchema teleopObjectSchema() {
-  ObjectSchema schema;
-  schema.defaults.name = "object";
+  ObjectSchema schema = solidObjectSchema();
   schema.defaults.material = "object";
-  schema.defaults.shape = "cylinder";
-  schema.defaults.stiffness_N_per_m = 2e4;
-  schema.defaults.damping_N_s_per_m = 20;
   schema.defaults.mu = 0.5;
-  schema.shapes = {"box", "sphere", "cylinder", "mesh"};
   schema.optional_keys = {"mu"};
   schema.caller_keys = {"contact_links", "spacing_mm", "sphere_radius_mm"};
   return schema;
