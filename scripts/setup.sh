@@ -3,7 +3,7 @@
 set -euo pipefail
 pkgs=(cmake g++ make libsimbody-dev libeigen3-dev libsundials-dev liburdfdom-dev
       libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libqhull-dev libbenchmark-dev
-      python3-matplotlib)
+      python3-matplotlib bc)
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
