@@ -37,7 +37,7 @@ include(cmake/handsim_warnings.cmake)
 file(GLOB HANDSIM_MODEL_SOURCES CONFIGURE_DEPENDS model/*.cpp)
 file(GLOB HANDSIM_CONTROL_SOURCES CONFIGURE_DEPENDS control/*.cpp)
 file(GLOB HANDSIM_CONTACT_SOURCES CONFIGURE_DEPENDS contact/*.cpp)
-file(GLOB HANDSIM_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS experiments/*.cpp)
+file(GLOB HANDSIM_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS experiments/*.cpp experiments/kinds/*.cpp)
 list(FILTER HANDSIM_EXPERIMENTS_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
 
 # CVODE lives in a shared library of its own (contact/sundials/cvode_backend.h):
@@ -81,8 +81,7 @@ if(NOT HANDSIM_GIT_REV)
   set(HANDSIM_GIT_REV "unknown")
 endif()
 # only on the files that write it: a new revision recompiles these, not the whole library
-set_source_files_properties(experiments/run.cpp experiments/grasp_driver.cpp experiments/teleop_driver.cpp
-  experiments/main.cpp PROPERTIES COMPILE_DEFINITIONS "HANDSIM_GIT_REV=\"${HANDSIM_GIT_REV}\"")
+set_source_files_properties(experiments/runner.cpp experiments/main.cpp PROPERTIES COMPILE_DEFINITIONS "HANDSIM_GIT_REV=\"${HANDSIM_GIT_REV}\"")
 
 add_executable(handsim_cli experiments/main.cpp)
 set_target_properties(handsim_cli PROPERTIES OUTPUT_NAME handsim)

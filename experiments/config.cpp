@@ -1,12 +1,15 @@
 #include "experiments/config.h"
 
-#include "experiments/config_reader.h"
-
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
+
+#include "experiments/config_schema.h"
+#include "experiments/experiment.h"
+#include "experiments/kinds.h"
 
 namespace handsim {
 
@@ -22,80 +25,189 @@ int editDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+bool Config::given(const std::string& section) const {
+  return std::find(sections.begin(), sections.end(), section) != sections.end();
+}
+
 namespace {
 
 constexpr double kDeg = M_PI / 180;
 constexpr double kMm = 1e-3;
 
+// ---- the shared sections, each key declared once ----
 
-HandConfig parseHand(const ConfigReader& r, const YAML::Node& n) {
-  r.checkKeys(n, "hand", {"urdf", "coupled", "base_xyz_mm", "base_rpy_deg", "gravity_m_per_s2", "joint_limits",
-                          "limit_stiffness_Nm_per_rad"});
-  HandConfig h;
-  h.urdf = r.resolvePath(n, "hand", "urdf");
-  h.coupled = r.boolean(n, "hand", "coupled", true);
-  h.base_xyz_m = r.vec3(n, "hand", "base_xyz_mm", {0, 0, 0}, kMm);
-  h.base_rpy_rad = r.vec3(n, "hand", "base_rpy_deg", {0, 0, 0}, kDeg);
-  h.gravity_m_per_s2 = r.vec3(n, "hand", "gravity_m_per_s2", h.gravity_m_per_s2, 1.0);
-  h.joint_limits = r.boolean(n, "hand", "joint_limits", true);
-  h.limit_stiffness_Nm_per_rad = r.nonNegative(n, "hand", "limit_stiffness_Nm_per_rad", 1e3);
-  return h;
+Section<HandConfig> handSection() {
+  using H = HandConfig;
+  Section<H> s;
+  s.file("urdf", &H::urdf, true)
+      .flag("coupled", &H::coupled, true)
+      .vec3("base_xyz_mm", &H::base_xyz_m, {0, 0, 0}, kMm)
+      .vec3("base_rpy_deg", &H::base_rpy_rad, {0, 0, 0}, kDeg)
+      .vec3("gravity_m_per_s2", &H::gravity_m_per_s2, {0, 0, -9.80665})
+      .flag("joint_limits", &H::joint_limits, true)
+      .num("limit_stiffness_Nm_per_rad", &H::limit_stiffness_Nm_per_rad, 1e3, Check::NonNegative);
+  return s;
 }
 
-ControllerConfig parseController(const ConfigReader& r, const YAML::Node& n) {
-  const std::string p = "controller";
-  r.checkKeys(n, p, {"kind", "omega_n_rad_per_s", "zeta", "kp", "kd", "reference", "time_constant_s", "move_time_s",
-                     "targets_deg", "target_mm", "effort_limit", "effort_limit_Nm", "mismatch",
-                     "null_space_damping_Nms"});
-  ControllerConfig c;
-  c.kind = r.choice(n, p, "kind", c.kind, {"joint_ct", "ik_cartesian", "task_space", "jacobian_transpose", "none"});
-  if (n["omega_n_rad_per_s"]) c.omega_n_rad_per_s = r.positive(n, p, "omega_n_rad_per_s", 1);
-  c.zeta = r.positive(n, p, "zeta", c.zeta);
-  c.kp = r.perJoint(n, p, "kp");
-  c.kd = r.perJoint(n, p, "kd");
-  if (c.omega_n_rad_per_s && (!c.kp.empty() || !c.kd.empty()))
-    r.fail(n["omega_n_rad_per_s"], p + ".omega_n_rad_per_s", "give either omega_n_rad_per_s/zeta or kp/kd, not both");
-  c.reference = r.choice(n, p, "reference", c.reference, {"exponential", "step", "quintic"});
-  c.time_constant_s = r.positive(n, p, "time_constant_s", c.time_constant_s);
-  c.move_time_s = r.positive(n, p, "move_time_s", c.move_time_s);
-  c.targets_rad = r.numberMap(n, p, "targets_deg", kDeg);
-  if (const YAML::Node t = n["target_mm"]) {
-    r.checkKeys(t, p + ".target_mm", {"link", "xyz"});
-    c.target_link = r.string(t, p + ".target_mm", "link", "");
-    if (c.target_link.empty()) r.fail(t, p + ".target_mm.link", "required: the fingertip link");
-    if (!t["xyz"]) r.fail(t, p + ".target_mm.xyz", "required: [x, y, z] in mm, World frame");
-    c.target_xyz_m = r.vec3(t, p + ".target_mm", "xyz", {0, 0, 0}, kMm);
+Section<InitialConfig> initialSection() {
+  Section<InitialConfig> s;
+  s.numberMap("q_deg", &InitialConfig::q_rad, kDeg).numberMap("qdot_deg_per_s", &InitialConfig::u_rad_per_s, kDeg);
+  return s;
+}
+
+Section<ControllerConfig> controllerSection() {
+  using K = ControllerConfig;
+  Section<TargetConfig> target;
+  target.text("link", &TargetConfig::link).vec3("xyz", &TargetConfig::xyz_m, {0, 0, 0}, kMm);
+  target.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, TargetConfig& t) {
+    if (t.link.empty()) r.fail(n, p + ".link", "required: the fingertip link");
+    if (!n["xyz"]) r.fail(n, p + ".xyz", "required: [x, y, z] in mm, World frame");
+  });
+  Section<MismatchConfig> mismatch;
+  mismatch.num("mass_scale", &MismatchConfig::mass_scale, 1, Check::Positive)
+      .num("length_scale", &MismatchConfig::length_scale, 1, Check::Positive);
+  Section<K> s;
+  s.choice("kind", &K::kind, "joint_ct", {"joint_ct", "ik_cartesian", "task_space", "jacobian_transpose", "none"})
+      .optNum("omega_n_rad_per_s", &K::omega_n_rad_per_s, Check::Positive)
+      .num("zeta", &K::zeta, 1, Check::Positive)
+      .perJoint("kp", &K::kp)
+      .perJoint("kd", &K::kd)
+      .numbers("task_kp_per_s2", &K::task_kp_per_s2, {}, 1, 0, Check::NonNegative)
+      .numbers("task_kd_per_s", &K::task_kd_per_s, {}, 1, 0, Check::NonNegative)
+      .numbers("stiffness_N_per_m", &K::stiffness_N_per_m, {}, 1, 0, Check::NonNegative)
+      .numbers("damping_N_s_per_m", &K::damping_N_s_per_m, {}, 1, 0, Check::NonNegative)
+      .num("joint_damping_Nms", &K::joint_damping_Nms, 0, Check::NonNegative)
+      .choice("reference", &K::reference, "exponential", {"exponential", "step", "quintic"})
+      .num("time_constant_s", &K::time_constant_s, 0.1, Check::Positive)
+      .num("move_time_s", &K::move_time_s, 1.0, Check::Positive)
+      .numberMap("targets_deg", &K::targets_rad, kDeg)
+      .optSub("target_mm", &K::target, target)
+      .choice("effort_limit", &K::effort_limit, "none", {"none", "urdf", "values"})
+      .perJoint("effort_limit_Nm", &K::effort_limit_Nm)
+      .num("null_space_damping_Nms", &K::null_space_damping_Nms, 0, Check::NonNegative)
+      .sub("mismatch", &K::mismatch, mismatch);
+  s.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, K& c) {
+    const bool joint_gains = !c.kp.empty() || !c.kd.empty();
+    if (c.omega_n_rad_per_s && joint_gains)
+      r.fail(n["omega_n_rad_per_s"], p + ".omega_n_rad_per_s", "give either omega_n_rad_per_s/zeta or kp/kd, not both");
+    if (c.effort_limit == "values" && c.effort_limit_Nm.empty())
+      r.fail(n, p + ".effort_limit_Nm", "required when effort_limit is 'values'");
+    // each gain key belongs to the controller kinds that use it
+    const bool task = c.kind == "task_space", jt = c.kind == "jacobian_transpose";
+    for (const char* k : {"kp", "kd"})
+      if (n[k] && (task || jt))
+        r.fail(n[k], p + "." + k, std::string("joint gains (1/s², 1/s); kind '") + c.kind + "' takes " +
+                                      (task ? "task_kp_per_s2 / task_kd_per_s" : "stiffness_N_per_m / damping_N_s_per_m") + " per task axis");
+    for (const char* k : {"task_kp_per_s2", "task_kd_per_s"})
+      if (n[k] && !task) r.fail(n[k], p + "." + k, "only for kind 'task_space' (kind is '" + c.kind + "')");
+    for (const char* k : {"stiffness_N_per_m", "damping_N_s_per_m", "joint_damping_Nms"})
+      if (n[k] && !jt) r.fail(n[k], p + "." + k, "only for kind 'jacobian_transpose' (kind is '" + c.kind + "')");
+    if (n["null_space_damping_Nms"] && !task)
+      r.fail(n["null_space_damping_Nms"], p + ".null_space_damping_Nms", "only for kind 'task_space' (kind is '" + c.kind + "')");
+    if (n["omega_n_rad_per_s"] && jt)
+      r.fail(n["omega_n_rad_per_s"], p + ".omega_n_rad_per_s", "kind 'jacobian_transpose' takes stiffness_N_per_m / damping_N_s_per_m");
+  });
+  // the defaults of other controller kinds' keys are not recorded
+  s.prune([](const K& c) {
+    std::vector<std::string> drop;
+    if (c.kind != "task_space") drop.push_back("null_space_damping_Nms");
+    if (c.kind != "jacobian_transpose") drop.push_back("joint_damping_Nms");
+    return drop;
+  });
+  return s;
+}
+
+Section<ContactPointConfig> contactSection() {
+  using C = ContactPointConfig;
+  Section<C> s;
+  s.text("name", &C::name)
+      .text("link", &C::link)
+      .vec3("point_mm", &C::point_m, {0, 0, 0}, kMm)
+      .num("radius_mm", &C::radius_m, 0, Check::NonNegative, kMm);
+  s.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, C& c) {
+    if (c.link.empty()) r.fail(n, p + ".link", "required: the hand link carrying the contact point");
+    if (c.name.empty()) c.name = c.link;  // absent: the link's name (CSV columns <name>_fn_N ...)
+  });
+  return s;
+}
+
+Section<ContactSamplingConfig> contactPointsSection() {
+  using C = ContactSamplingConfig;
+  Section<C> s;
+  s.names("links", &C::links)
+      .num("spacing_mm", &C::spacing_m, 15, Check::Positive, kMm)
+      .num("sphere_radius_mm", &C::sphere_radius_m, 1, Check::Positive, kMm)
+      .names("faces", &C::faces, {"+z"});
+  return s;
+}
+
+Section<ContactModelConfig> contactModelSection() {
+  using M = ContactModelConfig;
+  Section<M> s;
+  s.choice("law", &M::law, "linear_clamped", {"linear", "linear_clamped", "hunt_crossley"})
+      .num("hc_exponent", &M::hc_exponent, 1.5, Check::Positive)
+      .num("hc_c_s_per_m", &M::hc_c_s_per_m, 0, Check::NonNegative)
+      .flag("friction", &M::friction, true)
+      .num("transition_velocity_m_per_s", &M::transition_velocity_m_per_s, 1e-3, Check::Positive);
+  return s;
+}
+
+Section<IntegratorConfig> integratorSection() {
+  using I = IntegratorConfig;
+  Section<I> s;
+  s.choice("name", &I::name, "cvode", {"cvode", "cpodes", "rk-merson"})
+      .num("accuracy", &I::accuracy, 1e-6, Check::Positive)
+      .integer("max_steps", &I::max_steps, 20000000, 1)
+      .num("min_step_s", &I::min_step_s, 1e-14, Check::Positive);
+  s.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, I& c) {
+    if (c.accuracy >= 1) r.fail(n["accuracy"], p + ".accuracy", "must be < 1");
+  });
+  return s;
+}
+
+template <class T>
+void uniqueNames(const ConfigReader& r, const YAML::Node& list, const std::string& key, const std::vector<T>& items) {
+  std::set<std::string> names;
+  for (size_t i = 0; i < items.size(); ++i)
+    if (!names.insert(items[i].name).second)
+      r.fail(list[i], key + "." + std::to_string(i) + ".name", "duplicate name '" + items[i].name + "'");
+}
+
+// samples = duration / interval + 1; output ~ samples x (1 + 2 moving joints) x 20 B at least
+void checkSampling(const ConfigReader& r, const YAML::Node& root, const Config& c) {
+  if (c.sample_interval_s > c.duration_s)
+    r.fail(root["sample_interval_s"], "sample_interval_s", "is longer than duration_s");
+  const double samples = c.duration_s / c.sample_interval_s + 1;
+  if (samples > kMaxSamplesPerRun) {
+    std::ostringstream os;
+    os.precision(3);
+    os << "duration_s / sample_interval_s asks for " << samples << " samples (estimated trajectory.csv >= "
+       << samples * 3 * 20 / 1e9 << " GB); at most " << kMaxSamplesPerRun << " samples per run";
+    r.fail(root["sample_interval_s"] ? root["sample_interval_s"] : root["duration_s"], "sample_interval_s", os.str());
   }
-  c.null_space_damping_Nms = r.nonNegative(n, p, "null_space_damping_Nms", 0);
-  c.effort_limit = r.choice(n, p, "effort_limit", c.effort_limit, {"none", "urdf", "values"});
-  c.effort_limit_Nm = r.perJoint(n, p, "effort_limit_Nm");
-  if (c.effort_limit == "values" && c.effort_limit_Nm.empty())
-    r.fail(n, p + ".effort_limit_Nm", "required when effort_limit is 'values'");
-  if (const YAML::Node m = n["mismatch"]) {
-    r.checkKeys(m, p + ".mismatch", {"mass_scale", "length_scale"});
-    c.mass_scale = r.positive(m, p + ".mismatch", "mass_scale", 1.0);
-    c.length_scale = r.positive(m, p + ".mismatch", "length_scale", 1.0);
-  }
-  return c;
 }
 
-// objects.N: every shape, `name` required (unique), `mu` a number, `material` a label.
-ObjectSchema runObjectSchema() {
-  ObjectSchema schema;
-  schema.shapes = {"half_space", "box", "sphere", "cylinder", "mesh"};
-  schema.optional_keys = {"name", "fixed", "normal", "mass_kg", "mu", "material"};
-  return schema;
+Section<Config> configSection() {
+  Section<OutputConfig> output;
+  output.flag("plots", &OutputConfig::plots, true);
+  Section<Config> s;
+  s.sub("hand", &Config::hand, handSection())
+      .sub("initial", &Config::initial, initialSection())
+      .sub("controller", &Config::controller, controllerSection())
+      .list("objects", &Config::objects, objectSection())
+      .list("contacts", &Config::contacts, contactSection())
+      .sub("contact_points", &Config::contact_points, contactPointsSection())
+      .sub("contact_model", &Config::contact_model, contactModelSection())
+      .sub("integrator", &Config::integrator, integratorSection())
+      .num("duration_s", &Config::duration_s, 1.0, Check::Positive)
+      .num("sample_interval_s", &Config::sample_interval_s, 1e-3, Check::Positive)
+      .sub("output", &Config::output, output);
+  return s;
 }
 
-ContactPointConfig parseContact(const ConfigReader& r, const YAML::Node& n, const std::string& p) {
-  r.checkKeys(n, p, {"name", "link", "point_mm", "radius_mm"});
-  ContactPointConfig c;
-  c.link = r.string(n, p, "link", "");
-  if (c.link.empty()) r.fail(n, p + ".link", "required: the hand link carrying the contact point");
-  c.name = r.string(n, p, "name", c.link);
-  c.point_m = r.vec3(n, p, "point_mm", c.point_m, kMm);
-  c.radius_m = r.nonNegative(n, p, "radius_mm", 0) * kMm;
-  return c;
+const Section<Config>& configSections() {
+  static const Section<Config> s = configSection();
+  return s;
 }
 
 void parseValues(const ConfigReader& r, const YAML::Node& n, const std::string& p, SweepParameter& sp) {
@@ -147,7 +259,79 @@ SweepConfig parseSweep(const ConfigReader& r, const YAML::Node& n) {
   return s;
 }
 
+
+// The kind's sections: known anywhere (for "did you mean"), used by this kind, or refused naming it.
+void checkTopLevel(const ConfigReader& r, const YAML::Node& root, const ExperimentKind& kind) {
+  std::vector<std::string> known{"kind", "sweep"}, used{"kind", "sweep", kind.name()};
+  for (const auto& k : configSections().keys()) known.push_back(k);
+  for (const auto& k : kindNames()) known.push_back(k);
+  for (const auto& k : kind.sharedSections()) used.push_back(k);
+  r.checkKeys(root, "", known);
+  for (const auto& kv : root) {
+    const std::string key = kv.first.as<std::string>();
+    if (std::find(used.begin(), used.end(), key) == used.end())
+      r.fail(kv.first, key, "not used by kind '" + kind.name() + "'");
+  }
+  for (const std::string& dotted : kind.unusedKeys()) {
+    YAML::Node n = root;
+    std::stringstream ss(dotted);
+    bool present = true;
+    for (std::string part; present && std::getline(ss, part, '.');) {
+      if (!n.IsMap() || !n[part]) present = false;
+      else n.reset(n[part]);
+    }
+    if (present) r.fail(n, dotted, "not used by kind '" + kind.name() + "'");
+  }
+}
+
 }  // namespace
+
+Config parseConfig(const YAML::Node& root, const std::string& source) {
+  ConfigReader r(source);
+  if (!root || !root.IsMap()) r.fail(root, "(top level)", "expected a mapping of sections");
+  Config c;
+  c.source = source;
+  if (root["kind"]) {
+    if (!root["kind"].IsScalar()) r.fail(root["kind"], "kind", "expected a kind name");
+    c.kind = root["kind"].Scalar();
+  }
+  c.experiment = findKind(c.kind);
+  if (!c.experiment) {
+    std::string list;
+    for (const auto& k : kindNames()) list += (list.empty() ? "" : ", ") + k;
+    r.fail(root["kind"], "kind", "'" + c.kind + "' is not one of: " + list);
+  }
+  const ExperimentKind& kind = *c.experiment;
+  checkTopLevel(r, root, kind);
+  for (const auto& kv : root) c.sections.push_back(kv.first.as<std::string>());
+  const std::vector<std::string> used = kind.sharedSections();
+  if (!root["hand"] && std::count(used.begin(), used.end(), "hand")) r.fail(root, "hand", "required section (hand.urdf)");
+  c.record = YAML::Node(YAML::NodeType::Map);
+  c.record["kind"] = c.kind;
+  const YAML::Node shared = configSections().parse(r, root, "", c, &used);
+  for (const auto& kv : shared) c.record[kv.first] = kv.second;
+  // keys the kind does not use were refused when given; their defaults are not recorded
+  for (const std::string& dotted : kind.unusedKeys()) {
+    const size_t dot = dotted.rfind('.');
+    YAML::Node sec = c.record[dotted.substr(0, dot)];
+    if (sec.IsMap()) sec.remove(dotted.substr(dot + 1));
+  }
+  uniqueNames(r, root["objects"], "objects", c.objects);
+  uniqueNames(r, root["contacts"], "contacts", c.contacts);
+  checkSampling(r, root, c);
+  YAML::Node own;
+  c.own = kind.parseOwn(r, root[kind.name()], own);
+  if (own && own.IsMap()) c.record[kind.name()] = own;
+  if (root["sweep"]) c.sweep = parseSweep(r, root["sweep"]);
+  return c;
+}
+
+Config loadConfig(const std::string& path) {
+  YAML::Node root = readConfigYaml(path);
+  // a run's meta.json: its resolved config
+  if (root.IsMap() && root["handsim_version"] && root["config"] && root["config"].IsMap()) root = root["config"];
+  return parseConfig(root, path);
+}
 
 std::string SweepParameter::value(size_t i) const {
   if (!is_range) return values.at(i);
@@ -172,84 +356,6 @@ YAML::Node readConfigYaml(const std::string& path) {
     throw ConfigError(path + ": cannot read: " + e.what());
   }
 }
-
-Config parseConfig(const YAML::Node& root, const std::string& source) {
-  ConfigReader r(source);
-  if (!root || !root.IsMap()) r.fail(root, "(top level)", "expected a mapping of sections");
-  r.checkKeys(root, "", {"hand", "initial", "controller", "objects", "contacts", "contact_model", "integrator", "duration_s",
-                         "sample_interval_s", "output", "sweep"});
-  Config c;
-  c.source = source;
-  if (!root["hand"]) r.fail(root, "hand", "required section (hand.urdf)");
-  c.hand = parseHand(r, root["hand"]);
-  if (const YAML::Node in = root["initial"]) {
-    r.checkKeys(in, "initial", {"q_deg", "qdot_deg_per_s"});
-    c.initial_q_rad = r.numberMap(in, "initial", "q_deg", kDeg);
-    c.initial_u_rad_per_s = r.numberMap(in, "initial", "qdot_deg_per_s", kDeg);
-  }
-  if (root["controller"]) c.controller = parseController(r, root["controller"]);
-  if (const YAML::Node objs = root["objects"]) {
-    if (!objs.IsSequence()) r.fail(objs, "objects", "expected a list");
-    std::set<std::string> names;
-    for (size_t i = 0; i < objs.size(); ++i) {
-      c.objects.push_back(parseObjectConfig(r, objs[i], "objects." + std::to_string(i), runObjectSchema()));
-      if (!names.insert(c.objects.back().name).second)
-        r.fail(objs[i], "objects." + std::to_string(i) + ".name", "duplicate name '" + c.objects.back().name + "'");
-    }
-  }
-  if (const YAML::Node cs = root["contacts"]) {
-    if (!cs.IsSequence()) r.fail(cs, "contacts", "expected a list");
-    std::set<std::string> names;
-    for (size_t i = 0; i < cs.size(); ++i) {
-      c.contacts.push_back(parseContact(r, cs[i], "contacts." + std::to_string(i)));
-      if (!names.insert(c.contacts.back().name).second)
-        r.fail(cs[i], "contacts." + std::to_string(i) + ".name", "duplicate name '" + c.contacts.back().name + "'");
-    }
-  }
-  if (!c.objects.empty() && c.contacts.empty()) r.fail(root["objects"], "contacts", "objects given but no contact points on the hand");
-  if (const YAML::Node cm = root["contact_model"]) {
-    const std::string p = "contact_model";
-    r.checkKeys(cm, p, {"law", "hc_exponent", "hc_c_s_per_m", "friction", "transition_velocity_m_per_s"});
-    ContactModelConfig& m = c.contact_model;
-    m.law = r.choice(cm, p, "law", m.law, {"linear", "linear_clamped", "hunt_crossley"});
-    m.hc_exponent = r.positive(cm, p, "hc_exponent", m.hc_exponent);
-    m.hc_c_s_per_m = r.nonNegative(cm, p, "hc_c_s_per_m", m.hc_c_s_per_m);
-    m.friction = r.boolean(cm, p, "friction", m.friction);
-    m.transition_velocity_m_per_s = r.positive(cm, p, "transition_velocity_m_per_s", m.transition_velocity_m_per_s);
-  }
-  if (const YAML::Node ig = root["integrator"]) {
-    r.checkKeys(ig, "integrator", {"name", "accuracy", "max_steps", "min_step_s"});
-    c.integrator.name = r.choice(ig, "integrator", "name", c.integrator.name, {"cvode", "cpodes", "rk-merson"});
-    c.integrator.accuracy = r.positive(ig, "integrator", "accuracy", c.integrator.accuracy);
-    if (c.integrator.accuracy >= 1) r.fail(ig["accuracy"], "integrator.accuracy", "must be < 1");
-    const double max_steps = r.positive(ig, "integrator", "max_steps", static_cast<double>(c.integrator.max_steps));
-    if (max_steps != std::floor(max_steps) || max_steps > 1e15)
-      r.fail(ig["max_steps"], "integrator.max_steps", "must be a positive integer");
-    c.integrator.max_steps = static_cast<long>(max_steps);
-    c.integrator.min_step_s = r.positive(ig, "integrator", "min_step_s", c.integrator.min_step_s);
-  }
-  c.duration_s = r.positive(root, "", "duration_s", c.duration_s);
-  c.sample_interval_s = r.positive(root, "", "sample_interval_s", c.sample_interval_s);
-  if (c.sample_interval_s > c.duration_s)
-    r.fail(root["sample_interval_s"], "sample_interval_s", "is longer than duration_s");
-  // samples = duration / interval + 1; output ~ samples x (1 + 2 moving joints) x 20 B at least
-  const double samples = c.duration_s / c.sample_interval_s + 1;
-  if (samples > kMaxSamplesPerRun) {
-    std::ostringstream os;
-    os.precision(3);
-    os << "duration_s / sample_interval_s asks for " << samples << " samples (estimated trajectory.csv >= "
-       << samples * 3 * 20 / 1e9 << " GB); at most " << kMaxSamplesPerRun << " samples per run";
-    r.fail(root["sample_interval_s"] ? root["sample_interval_s"] : root["duration_s"], "sample_interval_s", os.str());
-  }
-  if (const YAML::Node o = root["output"]) {
-    r.checkKeys(o, "output", {"plots"});
-    c.output.plots = r.boolean(o, "output", "plots", true);
-  }
-  if (root["sweep"]) c.sweep = parseSweep(r, root["sweep"]);
-  return c;
-}
-
-Config loadConfig(const std::string& path) { return parseConfig(readConfigYaml(path), path); }
 
 void setConfigPath(YAML::Node& root, const std::string& path, const YAML::Node& value) {
   std::vector<std::string> parts;
@@ -284,72 +390,45 @@ void setConfigPath(YAML::Node& root, const std::string& path, const YAML::Node& 
 }
 
 namespace {
-nlohmann::ordered_json perJointJson(const PerJoint& p) {
-  if (p.all) return *p.all;
-  nlohmann::ordered_json j = nlohmann::ordered_json::object();
-  for (const auto& [k, v] : p.by_joint) j[k] = v;
-  return j;
+
+// A YAML scalar as JSON: true/false, an integer, a number, else a string.
+nlohmann::ordered_json scalarJson(const std::string& s) {
+  if (s == "true") return true;
+  if (s == "false") return false;
+  long long i = 0;
+  const char* end = s.data() + s.size();
+  auto ri = std::from_chars(s.data(), end, i);
+  if (!s.empty() && ri.ec == std::errc() && ri.ptr == end) return i;
+  double d = 0;
+  auto rd = std::from_chars(s.data(), end, d);
+  if (!s.empty() && rd.ec == std::errc() && rd.ptr == end && std::isfinite(d)) return d;
+  return s;
 }
+
+nlohmann::ordered_json yamlJson(const YAML::Node& n) {
+  if (n.IsMap()) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    for (const auto& kv : n) j[kv.first.as<std::string>()] = yamlJson(kv.second);
+    return j;
+  }
+  if (n.IsSequence()) {
+    nlohmann::ordered_json j = nlohmann::ordered_json::array();
+    for (const auto& e : n) j.push_back(yamlJson(e));
+    return j;
+  }
+  if (n.IsScalar()) return scalarJson(n.Scalar());
+  return nullptr;
+}
+
 }  // namespace
 
-std::string configToJson(const Config& c) {
-  using nlohmann::ordered_json;
-  ordered_json j;
-  j["source"] = c.source;
-  j["hand"] = {{"urdf", c.hand.urdf},
-               {"coupled", c.hand.coupled},
-               {"base_xyz_m", c.hand.base_xyz_m},
-               {"base_rpy_rad", c.hand.base_rpy_rad},
-               {"gravity_m_per_s2", c.hand.gravity_m_per_s2},
-               {"joint_limits", c.hand.joint_limits},
-               {"limit_stiffness_Nm_per_rad", c.hand.limit_stiffness_Nm_per_rad}};
-  j["initial"] = {{"q_rad", c.initial_q_rad}, {"qdot_rad_per_s", c.initial_u_rad_per_s}};
-  const ControllerConfig& k = c.controller;
-  ordered_json kj;
-  kj["kind"] = k.kind;
-  if (k.omega_n_rad_per_s) {
-    kj["omega_n_rad_per_s"] = *k.omega_n_rad_per_s;
-    kj["zeta"] = k.zeta;
-  } else {
-    kj["kp"] = perJointJson(k.kp);
-    kj["kd"] = perJointJson(k.kd);
-  }
-  kj["reference"] = k.reference;
-  kj["time_constant_s"] = k.time_constant_s;
-  kj["move_time_s"] = k.move_time_s;
-  kj["targets_rad"] = k.targets_rad;
-  if (k.target_xyz_m) kj["target"] = {{"link", k.target_link}, {"xyz_m", *k.target_xyz_m}};
-  kj["null_space_damping_Nms"] = k.null_space_damping_Nms;
-  kj["effort_limit"] = k.effort_limit;
-  if (k.effort_limit == "values") kj["effort_limit_Nm"] = perJointJson(k.effort_limit_Nm);
-  kj["mismatch"] = {{"mass_scale", k.mass_scale}, {"length_scale", k.length_scale}};
-  j["controller"] = kj;
-  ordered_json objs = ordered_json::array();
-  for (const auto& o : c.objects) {
-    ordered_json oj = {{"name", o.name}, {"shape", o.shape}, {"fixed", o.fixed}, {"position_m", o.position_m},
-                       {"rpy_rad", o.rpy_rad}, {"normal", o.normal}, {"size_m", o.size_m}, {"radius_m", o.radius_m},
-                       {"length_m", o.length_m}, {"mass_kg", o.mass_kg}, {"stiffness_N_per_m", o.stiffness_N_per_m},
-                       {"damping_N_s_per_m", o.damping_N_s_per_m}, {"mu", o.mu}, {"material", o.material}};
-    if (o.shape == "mesh") {
-      oj["mesh_file"] = o.mesh_file;
-      oj["mesh_scale_to_m"] = o.mesh_scale_to_m;
-    }
-    objs.push_back(oj);
-  }
-  j["objects"] = objs;
-  ordered_json cs = ordered_json::array();
-  for (const auto& p : c.contacts)
-    cs.push_back({{"name", p.name}, {"link", p.link}, {"point_m", p.point_m}, {"radius_m", p.radius_m}});
-  j["contacts"] = cs;
-  const ContactModelConfig& cm = c.contact_model;
-  j["contact_model"] = {{"law", cm.law}, {"hc_exponent", cm.hc_exponent}, {"hc_c_s_per_m", cm.hc_c_s_per_m},
-                        {"friction", cm.friction}, {"transition_velocity_m_per_s", cm.transition_velocity_m_per_s}};
-  j["integrator"] = {{"name", c.integrator.name}, {"accuracy", c.integrator.accuracy},
-                     {"max_steps", c.integrator.max_steps}, {"min_step_s", c.integrator.min_step_s}};
-  j["duration_s"] = c.duration_s;
-  j["sample_interval_s"] = c.sample_interval_s;
-  j["output"] = {{"plots", c.output.plots}};
-  return j.dump(2);
+std::string configToJson(const Config& c) { return yamlJson(c.record).dump(2); }
+
+std::string configToYaml(const Config& c) {
+  YAML::Emitter out;
+  out << c.record;
+  return std::string("# resolved config of this run (every default, absolute paths): handsim run on it reproduces the run\n") +
+         out.c_str() + "\n";
 }
 
 }  // namespace handsim

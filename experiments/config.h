@@ -1,13 +1,20 @@
-// Experiment configuration: the YAML schema of `handsim run/sweep`, parsed into
-// plain structs with defaults. Degrees and millimetres in the file, SI here.
-// Every error names the file, the line and the key; unknown keys suggest the
-// nearest valid one. Schema reference: README "Config schema" and
+// Experiment configuration: one YAML schema for every kind of experiment
+// (`kind: trajectory | grasp | teleop | tendon`). The shared sections (hand,
+// initial, controller, objects, contacts, contact_points, contact_model,
+// integrator, duration_s, sample_interval_s, output, sweep) are parsed here,
+// once, with the same keys and defaults for every kind; a kind's own section
+// (`grasp:`, `teleop:`, `tendon:`) is parsed by the kind
+// (experiments/experiment.h). A section a kind does not use is an error naming
+// the kind. Degrees and millimetres in the file, SI here. Every error names the
+// file, the line and the key; unknown keys suggest the nearest valid one.
+// Schema reference: README "Config schema" and
 // experiments/configs/example_commented.yaml.
 #pragma once
 #include <yaml-cpp/yaml.h>
 
 #include <array>
 #include <map>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -40,38 +47,63 @@ struct PerJoint {
   bool empty() const { return !all && by_joint.empty(); }
 };
 
+struct InitialConfig {
+  std::map<std::string, double> q_rad;         ///< config: q_deg, per actuated joint
+  std::map<std::string, double> u_rad_per_s;   ///< config: qdot_deg_per_s
+};
+
+struct TargetConfig {
+  std::string link;                 ///< the fingertip link
+  Vec3d xyz_m{0, 0, 0};             ///< config: xyz (mm), World
+};
+
+struct MismatchConfig {
+  double mass_scale = 1.0;          ///< controller's masses × this
+  double length_scale = 1.0;        ///< controller's joint offsets × this
+};
+
 struct ControllerConfig {
   std::string kind = "joint_ct";    ///< joint_ct | ik_cartesian | task_space | jacobian_transpose | none
-  std::optional<double> omega_n_rad_per_s;  ///< with zeta: Kp = ωn², Kd = 2ζωn
+  std::optional<double> omega_n_rad_per_s;  ///< with zeta: Kp = ωn², Kd = 2ζωn (joint or task axes)
   double zeta = 1.0;
-  PerJoint kp, kd;                  ///< 1/s², 1/s (joint) or the task-space equivalents
+  PerJoint kp, kd;                  ///< joint gains 1/s², 1/s (joint_ct, ik_cartesian)
+  std::vector<double> task_kp_per_s2, task_kd_per_s;  ///< task_space: per task axis (one value: all axes)
+  std::vector<double> stiffness_N_per_m, damping_N_s_per_m;  ///< jacobian_transpose: per task axis
+  double joint_damping_Nms = 0;     ///< jacobian_transpose: joint damping c
   std::string reference = "exponential";  ///< exponential | step | quintic
   double time_constant_s = 0.1;     ///< exponential T (seed 002 eq. 17)
   double move_time_s = 1.0;         ///< quintic duration
   std::map<std::string, double> targets_rad;  ///< config: targets_deg, per joint
-  std::string target_link;          ///< Cartesian target: link name (fingertip)
-  std::optional<Vec3d> target_xyz_m;        ///< config: target_mm.xyz, in World
+  std::optional<TargetConfig> target;         ///< config: target_mm {link, xyz}
   std::string effort_limit = "none";        ///< none | urdf | values
   PerJoint effort_limit_Nm;
-  double null_space_damping_Nms = 0;        ///< task_space: null-space damping; jacobian_transpose: joint damping
-  double mass_scale = 1.0;          ///< model mismatch: controller's masses × this
-  double length_scale = 1.0;        ///< model mismatch: controller's joint offsets × this
+  double null_space_damping_Nms = 0;        ///< task_space: null-space damping c
+  MismatchConfig mismatch;
 };
 
-/// The contact law shared by all objects.
+/// The contact law shared by all objects and kinds.
 struct ContactModelConfig {
-  std::string law = "linear";       ///< linear | linear_clamped | hunt_crossley
+  std::string law = "linear_clamped";  ///< linear (eq. 11, may pull) | linear_clamped | hunt_crossley
   double hc_exponent = 1.5;         ///< Hunt-Crossley n
   double hc_c_s_per_m = 0;          ///< Hunt-Crossley c
   bool friction = true;
   double transition_velocity_m_per_s = 1e-3;  ///< regularised Coulomb
 };
 
+/// An explicit contact point (or sphere) on a link (`contacts:` list).
 struct ContactPointConfig {
   std::string name;
   std::string link;
   Vec3d point_m{0, 0, 0};           ///< config: point_mm, in the link frame
   double radius_m = 0;              ///< config: radius_mm (0 = point)
+};
+
+/// Contact spheres sampled on the links' URDF collision primitives (`contact_points:`).
+struct ContactSamplingConfig {
+  std::vector<std::string> links;   ///< empty: every link with collision geometry
+  double spacing_m = 0.015;         ///< config: spacing_mm
+  double sphere_radius_m = 0.001;   ///< config: sphere_radius_mm
+  std::vector<std::string> faces{"+z"};  ///< box faces that carry spheres
 };
 
 struct IntegratorConfig {
@@ -108,23 +140,41 @@ struct SweepConfig {
   std::vector<SweepParameter> parameters;
 };
 
+/// A kind's own section, parsed by the kind (experiments/experiment.h).
+struct KindConfig {
+  virtual ~KindConfig() = default;
+};
+
+class ExperimentKind;
+
 struct Config {
   std::string source;               ///< config file path
+  std::string kind = "trajectory";  ///< the experiment kind
+  const ExperimentKind* experiment = nullptr;  ///< that kind (experiments/kinds.h registry)
   HandConfig hand;
-  std::map<std::string, double> initial_q_rad;     ///< config: initial.q_deg
-  std::map<std::string, double> initial_u_rad_per_s;  ///< config: initial.qdot_deg_per_s
+  InitialConfig initial;
   ControllerConfig controller;
   std::vector<ObjectConfig> objects;
   std::vector<ContactPointConfig> contacts;
+  ContactSamplingConfig contact_points;
   ContactModelConfig contact_model;
   IntegratorConfig integrator;
   double duration_s = 1.0;
   double sample_interval_s = 1e-3;
   OutputConfig output;
   SweepConfig sweep;
+  std::shared_ptr<const KindConfig> own;  ///< the kind's own section
+  std::vector<std::string> sections;      ///< top-level sections given in the file
+  YAML::Node record;                ///< the resolved config: every default, absolute paths (valid input)
+
+  /// The kind's own section as its type (the kind's files only).
+  template <class C>
+  const C& ownAs() const { return dynamic_cast<const C&>(*own); }
+  bool given(const std::string& section) const;
 };
 
-/// Reads and validates a config file. Throws ConfigError (file:line: key: ...).
+/// Reads and validates a config file (or a run's meta.json: its "config").
+/// Throws ConfigError (file:line: key: ...).
 Config loadConfig(const std::string& path);
 
 /// Parses a YAML tree as if read from `source` (relative paths against its folder).
@@ -137,8 +187,11 @@ YAML::Node readConfigYaml(const std::string& path);
 /// naming the path when an intermediate element is missing.
 void setConfigPath(YAML::Node& root, const std::string& path, const YAML::Node& value);
 
-/// The resolved config (all defaults filled in), as JSON text, for meta.json.
+/// The resolved config (Config::record) as JSON text, for meta.json.
 std::string configToJson(const Config& c);
+
+/// The resolved config as YAML text (DIR/config.yaml): `handsim run` on it reproduces the run.
+std::string configToYaml(const Config& c);
 
 /// Levenshtein distance, for "did you mean" suggestions.
 int editDistance(const std::string& a, const std::string& b);

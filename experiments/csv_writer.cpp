@@ -73,4 +73,32 @@ std::string CsvWriter::abandon() {
   return kept;
 }
 
+void CsvTable::row(const std::vector<double>& values) {
+  if (values.size() != header.size())
+    throw std::runtime_error("csv table: row has " + std::to_string(values.size()) + " values, header " +
+                             std::to_string(header.size()));
+  for (size_t i = 0; i < values.size(); ++i) body += (i ? "," : "") + formatDouble(values[i]);
+  body += "\n";
+}
+
+void CsvTable::rowText(const std::vector<std::string>& fields) {
+  for (size_t i = 0; i < fields.size(); ++i) {
+    const std::string& f = fields[i];
+    std::string q = f;
+    if (f.find_first_of(",\"\n") != std::string::npos) {
+      q = "\"";
+      for (char c : f) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+      q += "\"";
+    }
+    body += (i ? "," : "") + q;
+  }
+  body += "\n";
+}
+
+std::string CsvTable::text() const {
+  std::string h;
+  for (size_t i = 0; i < header.size(); ++i) h += (i ? "," : "") + header[i];
+  return h + "\n" + body;
+}
+
 }  // namespace handsim

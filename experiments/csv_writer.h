@@ -36,4 +36,15 @@ class CsvWriter {
   std::string line_;
 };
 
+/// A small CSV table held in memory (a kind's extra file: grasp.csv, contacts.csv ...).
+struct CsvTable {
+  std::vector<std::string> header;
+  std::string body;                 ///< rows as text (round-trip decimals)
+  /// Appends a row of numbers (formatDouble). Throws std::runtime_error on a wrong count.
+  void row(const std::vector<double>& values);
+  /// Appends a row of fields (quoted where needed).
+  void rowText(const std::vector<std::string>& fields);
+  std::string text() const;
+};
+
 }  // namespace handsim

@@ -1,15 +1,15 @@
-// handsim command-line program: model, run, sweep, merge, grasp, teleop, tendon.
+// handsim command-line program: model, run, sweep, merge. Every kind of
+// experiment (trajectory, grasp, teleop, tendon: `kind:` in the config) runs
+// through `run` and `sweep`; the old per-kind subcommands only say so.
 #include <CLI/CLI.hpp>
 #include <filesystem>
 #include <iostream>
 
 #include "experiments/config.h"
-#include "experiments/grasp_driver.h"
-#include "experiments/run.h"
+#include "experiments/experiment.h"
+#include "experiments/runner.h"
 #include "experiments/slurm.h"
 #include "experiments/sweep_driver.h"
-#include "experiments/teleop_driver.h"
-#include "experiments/tendon_grasp.h"
 #include "model/hand_model.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
   auto* run_cmd = app.add_subcommand("run", "Run one experiment config: DIR/trajectory.csv + DIR/meta.json");
   run_cmd->add_option("CONFIG", config_path, "YAML config")->required();
   run_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
-  run_cmd->add_flag("--plot", do_plot, "Also make the figures (plots/paper_figures.py --run)");
+  run_cmd->add_flag("--plot", do_plot, "Also make the kind's figures (plots/)");
 
   handsim::SweepOptions sweep_opt;
   std::string shard_spec;
@@ -71,26 +71,26 @@ int main(int argc, char** argv) {
   merge_cmd->add_option("DIR", merge_dirs, "Sweep output directories")->required();
   merge_cmd->add_option("--out", out_dir, "Where to write summary.csv (default: the first DIR)");
 
-  bool no_plot = false;
-  auto* grasp_cmd = app.add_subcommand("grasp", "Auto-grasp an object: trajectory, grasp, contacts CSV, quality.json, GWS PNGs");
-  grasp_cmd->add_option("CONFIG", config_path, "YAML grasp config")->required();
-  grasp_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
-  grasp_cmd->add_flag("--no-plot", no_plot, "Skip the GWS figures (plots/gws_figures.py)");
-
-  auto* teleop_cmd = app.add_subcommand("teleop", "Replay a human hand recording on the BarrettHand: DIR/teleop.csv + meta.json");
-  teleop_cmd->add_option("CONFIG", config_path, "YAML teleop config")->required();
-  teleop_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
-  teleop_cmd->add_flag("--no-plot", no_plot, "Skip the figures (plots/teleop_figures.py)");
-
-  auto* tendon_cmd = app.add_subcommand("tendon", "JAMIA envelope grasp under tendon tension: DIR/tendon_grasp.csv + .json");
-  tendon_cmd->add_option("CONFIG", config_path, "YAML tendon-grasp config")->required();
-  tendon_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
+  // The per-kind programs of earlier releases: `run` does them all now.
+  CLI::App* old_cmds[3];
+  const char* old_names[3] = {"grasp", "teleop", "tendon"};
+  for (int k = 0; k < 3; ++k) {
+    old_cmds[k] = app.add_subcommand(old_names[k], std::string("Removed: use `handsim run CONFIG` with `kind: ") + old_names[k] + "`");
+    old_cmds[k]->allow_extras();
+  }
 
   CLI11_PARSE(app, argc, argv);
 
   auto defaultOut = [&]() {
     return out_dir.empty() ? "out/" + std::filesystem::path(config_path).stem().string() : out_dir;
   };
+  for (int k = 0; k < 3; ++k)
+    if (*old_cmds[k]) {
+      std::cerr << "handsim: `handsim " << old_names[k] << "` is gone: put `kind: " << old_names[k]
+                << "` in the config and call `handsim run CONFIG [--out DIR] [--plot]` (or `handsim sweep`); "
+                << "README \"Config schema\" lists the sections\n";
+      return 1;
+    }
   try {
     if (*model_cmd) {
       handsim::ModelOptions opt;
@@ -105,9 +105,11 @@ int main(int argc, char** argv) {
       if (cfg.sweep.present) std::cerr << "handsim: note: the sweep: section is ignored by `run` (use `sweep`)\n";
       const std::string out = defaultOut();
       const handsim::RunOutcome oc = handsim::runExperiment(cfg, out);
-      std::cout << "run: " << oc.status << " at t = " << oc.t_end_s << " s"
+      std::cout << "run: " << cfg.kind << " " << oc.status << " at t = " << oc.t_end_s << " s"
                 << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
-      if (do_plot && cfg.output.plots) plot("paper_figures.py --run " + out + " --out " + out);
+      for (const auto& [name, v] : oc.metrics.items()) std::cout << "  " << name << " = " << v.dump() << "\n";
+      const std::string plot_cmd = cfg.experiment->plotCommand(out);
+      if (do_plot && cfg.output.plots && !plot_cmd.empty() && plot(plot_cmd) != 0) return 2;
       return oc.ok ? 0 : 3;
     } else if (*sweep_cmd && slurm) {
       if (array_opt->count()) slurm_opt.array_size = array_size;
@@ -125,38 +127,6 @@ int main(int argc, char** argv) {
       std::cout << "sweep: " << r.selected << " of " << r.total << " runs selected, " << r.ran << " ran, "
                 << r.skipped << " skipped (complete), " << r.failed << " failed -> " << sweep_opt.out_dir << "\n";
       if (do_plot) plot("sweep_figures.py " + sweep_opt.out_dir + " --out " + sweep_opt.out_dir);
-    } else if (*grasp_cmd) {
-      const handsim::GraspConfig cfg = handsim::loadGraspConfig(config_path);
-      const std::string out = defaultOut();
-      const handsim::GraspOutcome g = handsim::runGrasp(cfg, out);
-      std::cout << "grasp: " << (g.ok ? "ok" : "failed (" + g.reason + ")") << " at t = " << g.t_end_s << " s, "
-                << g.final_contacts.size() << " contacts, force closure " << (g.final_quality.force_closure ? "yes" : "no")
-                << ", eps " << g.final_quality.epsilon << ", volume " << g.final_quality.volume << " -> " << out << "\n";
-      if (!no_plot && plot("gws_figures.py " + out) != 0) return 2;
-      return g.ok ? 0 : 3;
-    } else if (*teleop_cmd) {
-      const handsim::TeleopConfig cfg = handsim::loadTeleopConfig(config_path);
-      const std::string out = defaultOut();
-      const handsim::TeleopOutcome t = handsim::runTeleop(cfg, out);
-      std::cout << "teleop: " << (t.ok ? "ok" : "failed (" + t.reason + ")") << " at t = " << t.t_end_s << " s, "
-                << t.frames << " frames (" << t.flagged_frames << " flagged), max tip error at via points "
-                << t.max_tip_error_at_frames_m << " m -> " << out << "\n";
-      if (!no_plot && plot("teleop_figures.py " + out) != 0) return 2;
-      return t.ok ? 0 : 3;
-    } else if (*tendon_cmd) {
-      const handsim::TendonGraspSetup su = handsim::loadTendonGraspConfig(config_path);
-      const std::string out = defaultOut();
-      const handsim::TendonGraspResult r = handsim::runTendonGrasp(su, out);
-      std::cout << "tendon: " << (r.ok ? "ok" : "failed (" + r.reason + ")") << " at t = " << r.t_end_s << " s, T = "
-                << r.tension_N << " N";
-      for (size_t k = 0; k < r.fingers.size(); ++k) {
-        std::cout << ", " << r.fingers[k] << " f =";
-        for (const auto& p : r.phalanges[k]) std::cout << " " << p.normal_force_N;
-        std::cout << " N";
-      }
-      std::cout << ", force closure " << (r.quality_with_friction.force_closure ? "yes" : "no") << " (mu "
-                << su.grasp_mu << ") -> " << out << "\n";
-      return r.ok ? 0 : 3;
     } else if (*merge_cmd) {
       const std::string out = out_dir.empty() ? merge_dirs.front() : out_dir;
       const size_t missing = handsim::mergeSweeps(merge_dirs, out);

@@ -6,7 +6,7 @@
 
 #include "contact/contact_object.h"
 #include "contact/convex_mesh.h"
-#include "experiments/config_reader.h"
+#include "experiments/config_schema.h"
 
 namespace handsim {
 
@@ -15,81 +15,61 @@ namespace {
 constexpr double kDeg = M_PI / 180;
 constexpr double kMm = 1e-3;
 
-bool has(const std::vector<std::string>& list, const std::string& key) {
-  return std::find(list.begin(), list.end(), key) != list.end();
-}
-
 SimTK::Vec3 vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
 
 }  // namespace
 
-ObjectConfig parseObjectConfig(const ConfigReader& r, const YAML::Node& n, const std::string& p,
-                               const ObjectSchema& schema) {
-  const auto optional = [&](const std::string& key) { return has(schema.optional_keys, key); };
-  std::vector<std::string> allowed;
-  for (const char* key : {"name", "shape", "fixed", "position_mm", "rpy_deg", "normal", "size_mm", "radius_mm",
-                          "length_mm", "mesh_file", "mesh_scale_to_m", "mass_kg", "stiffness_N_per_m",
-                          "damping_N_s_per_m", "mu", "material"}) {
-    const bool common = !(has({"name", "fixed", "normal", "mass_kg", "mu", "material"}, key));
-    if (common || optional(key)) allowed.push_back(key);
-  }
-  allowed.insert(allowed.end(), schema.caller_keys.begin(), schema.caller_keys.end());
-  r.checkKeys(n, p, allowed);
+namespace {
 
-  ObjectConfig o = schema.defaults;
-  o.mesh.reset();
-  if (optional("name")) o.name = r.string(n, p, "name", o.name);
-  if (o.name.empty()) r.fail(n["name"] ? n["name"] : n, p + ".name", "required");
-  o.shape = r.choice(n, p, "shape", o.shape, schema.shapes);
-  if (optional("fixed")) o.fixed = r.boolean(n, p, "fixed", o.fixed);
-  o.position_m = r.vec3(n, p, "position_mm", o.position_m, kMm);
-  o.rpy_rad = r.vec3(n, p, "rpy_deg", o.rpy_rad, kDeg);
-  if (optional("normal")) {
-    o.normal = r.vec3(n, p, "normal", o.normal, 1.0);
+Section<ObjectConfig> makeObjectSection() {
+  using O = ObjectConfig;
+  Section<O> s;
+  s.text("name", &O::name)
+      .choice("shape", &O::shape, "half_space", {"half_space", "box", "sphere", "cylinder", "mesh"})
+      .flag("fixed", &O::fixed, true)
+      .vec3("position_mm", &O::position_m, {0, 0, 0}, kMm)
+      .vec3("rpy_deg", &O::rpy_rad, {0, 0, 0}, kDeg)
+      .vec3("normal", &O::normal, {1, 0, 0})
+      .vec3("size_mm", &O::size_m, {0, 0, 0}, kMm)
+      .num("radius_mm", &O::radius_m, 0, Check::NonNegative, kMm)
+      .num("length_mm", &O::length_m, 0, Check::NonNegative, kMm)
+      .file("mesh_file", &O::mesh_file, false)
+      .num("mesh_scale_to_m", &O::mesh_scale_to_m, 1e-3, Check::Positive)
+      .num("mass_kg", &O::mass_kg, 0, Check::NonNegative)
+      .num("stiffness_N_per_m", &O::stiffness_N_per_m, 1e5, Check::Positive)
+      .num("damping_N_s_per_m", &O::damping_N_s_per_m, 0, Check::NonNegative)
+      .num("mu", &O::mu, 0, Check::NonNegative)
+      .text("material", &O::material, "metal");
+  s.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, O& o) {
+    if (o.name.empty()) r.fail(n, p + ".name", "required");
     if (std::hypot(o.normal[0], o.normal[1], o.normal[2]) < 1e-12) r.fail(n["normal"], p + ".normal", "must be non-zero");
-  }
-  o.size_m = r.vec3(n, p, "size_mm", o.size_m, kMm);
-  if (n["radius_mm"]) o.radius_m = r.nonNegative(n, p, "radius_mm", 0) * kMm;
-  if (n["length_mm"]) o.length_m = r.nonNegative(n, p, "length_mm", 0) * kMm;
-  if (o.shape == "box" && !(o.size_m[0] > 0 && o.size_m[1] > 0 && o.size_m[2] > 0))
-    r.fail(n, p + ".size_mm", "required for a box: three edge lengths > 0");
-  if ((o.shape == "sphere" || o.shape == "cylinder") && !(o.radius_m > 0))
-    r.fail(n["radius_mm"] ? n["radius_mm"] : n, p + ".radius_mm", "required for a " + o.shape + ": > 0");
-  if (o.shape == "cylinder" && !(o.length_m > 0))
-    r.fail(n["length_mm"] ? n["length_mm"] : n, p + ".length_mm", "required for a cylinder: > 0");
-  o.mesh_scale_to_m = r.positive(n, p, "mesh_scale_to_m", o.mesh_scale_to_m);
-  if (o.shape == "mesh") {
-    if (!n["mesh_file"]) r.fail(n, p + ".mesh_file", "required when " + p + ".shape is 'mesh': an OBJ or STL file");
-    o.mesh_file = r.resolvePath(n, p, "mesh_file");
-    try {
-      o.mesh = loadConvexMesh(o.mesh_file, o.mesh_scale_to_m);
-    } catch (const std::invalid_argument& e) {
-      r.fail(n["mesh_file"], p + ".mesh_file", e.what());
+    if (o.shape == "box" && !(o.size_m[0] > 0 && o.size_m[1] > 0 && o.size_m[2] > 0))
+      r.fail(n, p + ".size_mm", "required for a box: three edge lengths > 0");
+    if ((o.shape == "sphere" || o.shape == "cylinder") && !(o.radius_m > 0))
+      r.fail(n["radius_mm"] ? n["radius_mm"] : n, p + ".radius_mm", "required for a " + o.shape + ": > 0");
+    if (o.shape == "cylinder" && !(o.length_m > 0))
+      r.fail(n["length_mm"] ? n["length_mm"] : n, p + ".length_mm", "required for a cylinder: > 0");
+    if (o.shape == "mesh") {
+      if (o.mesh_file.empty()) r.fail(n, p + ".mesh_file", "required when " + p + ".shape is 'mesh': an OBJ or STL file");
+      try {
+        o.mesh = loadConvexMesh(o.mesh_file, o.mesh_scale_to_m);
+      } catch (const std::invalid_argument& e) {
+        r.fail(n["mesh_file"], p + ".mesh_file", e.what());
+      }
+    } else if (!o.mesh_file.empty()) {
+      r.fail(n["mesh_file"], p + ".mesh_file", "only used with shape: mesh (shape is '" + o.shape + "')");
     }
-  } else if (n["mesh_file"]) {
-    r.fail(n["mesh_file"], p + ".mesh_file", "only used with shape: mesh (shape is '" + o.shape + "')");
-  }
-  if (optional("mass_kg")) o.mass_kg = r.nonNegative(n, p, "mass_kg", o.mass_kg);
-  if (!o.fixed && !(o.mass_kg > 0)) r.fail(n, p + ".mass_kg", "a free object needs a mass > 0");
-  if (!o.fixed && o.shape == "half_space") r.fail(n, p + ".fixed", "a half_space cannot be free");
-  o.stiffness_N_per_m = r.positive(n, p, "stiffness_N_per_m", o.stiffness_N_per_m);
-  o.damping_N_s_per_m = r.nonNegative(n, p, "damping_N_s_per_m", o.damping_N_s_per_m);
-  if (optional("mu")) o.mu = r.nonNegative(n, p, "mu", o.mu);
-  if (optional("material")) {
-    o.material = r.string(n, p, "material", o.material);
-    if (o.material.empty()) r.fail(n["material"], p + ".material", "expected a non-empty material name");
-  }
-  return o;
+    if (!o.fixed && !(o.mass_kg > 0)) r.fail(n, p + ".mass_kg", "a free object needs a mass > 0");
+    if (!o.fixed && o.shape == "half_space") r.fail(n, p + ".fixed", "a half_space cannot be free");
+  });
+  return s;
 }
 
-ObjectSchema solidObjectSchema() {
-  ObjectSchema schema;
-  schema.defaults.name = "object";
-  schema.defaults.shape = "cylinder";
-  schema.defaults.stiffness_N_per_m = 2e4;
-  schema.defaults.damping_N_s_per_m = 20;
-  schema.shapes = {"box", "sphere", "cylinder", "mesh"};
-  return schema;
+}  // namespace
+
+const Section<ObjectConfig>& objectSection() {
+  static const Section<ObjectConfig> s = makeObjectSection();
+  return s;
 }
 
 ContactObjectSpec toContactObjectSpec(const ObjectConfig& o) {

@@ -1,7 +1,6 @@
 // The object section of every config (`handsim run` objects.N, `grasp` object,
 // `teleop` object): one struct, one parser, one conversion to a
-// ContactObjectSpec. Millimetres and degrees in the file, SI here. Each caller
-// states which optional keys it accepts and its defaults (ObjectSchema).
+// ContactObjectSpec. Millimetres and degrees in the file, SI here.
 //
 // Keys: name, shape (half_space | box | sphere | cylinder | mesh), fixed,
 // position_mm, rpy_deg, normal (half_space), size_mm (box full edges),
@@ -21,7 +20,6 @@ namespace handsim {
 
 using Vec3d = std::array<double, 3>;
 
-class ConfigReader;
 struct ContactObjectSpec;
 struct ConvexMesh;
 
@@ -44,29 +42,19 @@ struct ObjectConfig {
   std::string material = "metal";
 };
 
-/// What one config section accepts: the keys beyond the common ones and the defaults.
-struct ObjectSchema {
-  ObjectConfig defaults;                   ///< values of absent keys (an empty name: `name` is required)
-  std::vector<std::string> shapes;         ///< accepted values of `shape`
-  std::vector<std::string> optional_keys;  ///< any of: name, fixed, normal, mass_kg, mu, material
-  std::vector<std::string> caller_keys;    ///< accepted, left for the caller to parse (teleop's contact_links, ...)
-};
+template <class T>
+class Section;
 
-/// The schema shared by the single-object sections (grasp, teleop): a solid
-/// named "object" (box | sphere | cylinder | mesh, default cylinder), Ke = 2e4 N/m,
-/// Be = 20 N s/m; callers add their keys and defaults.
-ObjectSchema solidObjectSchema();
-
-/// Parses the object mapping `n` at dotted path `path` (e.g. "objects.0",
-/// "object") and, for shape mesh, loads the convex hull of mesh_file
-/// (contact/convex_mesh.h). Throws ConfigError "file:line: path.key: what" on an
-/// unknown key (with the nearest valid key), a wrong type, a missing required
-/// size (box size_mm, sphere/cylinder radius_mm, cylinder length_mm, mesh
-/// mesh_file), a free half_space, a free object without mass, and any mesh
-/// error (missing file, unknown extension, empty, degenerate, bad line: the
-/// message from readMeshVertices/convexHullOf under path.mesh_file).
-ObjectConfig parseObjectConfig(const ConfigReader& reader, const YAML::Node& n, const std::string& path,
-                               const ObjectSchema& schema);
+/// The `objects.N` section, declared once (experiments/config_schema.h): every
+/// key above with its default (half_space, Ke = 1e5 N/m, Be = 0, mu = 0,
+/// material "metal"); `name` is required. Its checks throw ConfigError
+/// "file:line: objects.N.key: what": a missing required size (box size_mm,
+/// sphere/cylinder radius_mm, cylinder length_mm, mesh mesh_file), mesh_file on
+/// another shape, a free half_space, a free object without mass, a zero normal,
+/// and any mesh error (missing file, unknown extension, empty, degenerate, bad
+/// line: the message of loadConvexMesh under objects.N.mesh_file). For shape
+/// mesh it loads the convex hull (contact/convex_mesh.h).
+const Section<ObjectConfig>& objectSection();
 
 /// The contact object of a parsed config: X_WO from position and rpy (a
 /// half_space: z_O = normal through position), half extents = size / 2,

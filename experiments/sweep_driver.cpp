@@ -15,7 +15,7 @@
 
 #include "experiments/atomic_file.h"
 #include "experiments/csv_writer.h"
-#include "experiments/run.h"
+#include "experiments/runner.h"
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
@@ -57,13 +57,19 @@ void writeSummary(const ordered_json& sweep, const std::map<int, ordered_json>& 
   std::string s = "run_index,run_id";
   for (const auto& p : sweep["parameters"]) s += "," + csvField(p.get<std::string>());
   s += ",status,t_end_s";
-  for (const auto& m : metricNames()) s += "," + m;
+  // the kind's metrics: every name any run reported, in order of first appearance (sweep order)
+  std::vector<std::string> names;
+  for (const auto& [index, meta] : metas)
+    if (meta.contains("metrics") && meta["metrics"].is_object())
+      for (const auto& kv : meta["metrics"].items())
+        if (std::find(names.begin(), names.end(), kv.key()) == names.end()) names.push_back(kv.key());
+  for (const auto& m : names) s += "," + m;
   s += ",reason\n";
   for (const auto& [index, meta] : metas) {
     s += std::to_string(index) + "," + meta["run_id"].get<std::string>();
     for (const auto& v : meta["sweep"]["values"]) s += "," + csvField(v.get<std::string>());
     s += "," + meta["status"].get<std::string>() + "," + jsonNumberText(meta["t_end_s"]);
-    for (const auto& m : metricNames()) s += "," + jsonNumberText(meta["metrics"].value(m, ordered_json()));
+    for (const auto& m : names) s += "," + jsonNumberText(meta["metrics"].value(m, ordered_json()));
     s += "," + csvField(meta.value("reason", "")) + "\n";
   }
   writeFileAtomic((out / "summary.csv").string(), s);

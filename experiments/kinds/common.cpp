@@ -1,0 +1,127 @@
+#include "experiments/kinds/common.h"
+
+#include <cmath>
+#include <map>
+#include <mutex>
+
+#include "contact/link_contact_points.h"
+#include "experiments/csv_writer.h"
+#include "model/model_error.h"
+
+namespace handsim {
+
+void configFail(const Config& cfg, const std::string& key, const std::string& what) {
+  throw ConfigError(cfg.source + ": " + key + ": " + what);
+}
+
+std::shared_ptr<const HandDescription> handDescription(const Config& cfg) {
+  static std::mutex mu;
+  static std::map<std::string, std::shared_ptr<const HandDescription>> cache;
+  std::lock_guard<std::mutex> lock(mu);
+  auto it = cache.find(cfg.hand.urdf);
+  if (it != cache.end()) return it->second;
+  try {
+    auto d = std::make_shared<const HandDescription>(loadUrdfFile(cfg.hand.urdf));
+    cache[cfg.hand.urdf] = d;
+    return d;
+  } catch (const ModelError& e) {
+    configFail(cfg, "hand.urdf", e.what());
+  }
+}
+
+SimTK::Vec3 toVec3(const Vec3d& v) { return {v[0], v[1], v[2]}; }
+
+ModelOptions modelOptions(const HandConfig& h) {
+  ModelOptions mo;
+  mo.gravity_W = toVec3(h.gravity_m_per_s2);
+  // URDF convention: R = Rz(yaw) Ry(pitch) Rx(roll)
+  const SimTK::Rotation R(SimTK::SpaceRotationSequence, h.base_rpy_rad[0], SimTK::XAxis, h.base_rpy_rad[1], SimTK::YAxis,
+                          h.base_rpy_rad[2], SimTK::ZAxis);
+  mo.X_WRoot = SimTK::Transform(R, toVec3(h.base_xyz_m));
+  mo.enforce_mimic = h.coupled;
+  mo.joint_limit_stops = h.joint_limits;
+  mo.limit_stiffness = h.limit_stiffness_Nm_per_rad;
+  return mo;
+}
+
+ContactOptions contactOptions(const ContactModelConfig& m) {
+  ContactOptions co;
+  co.law.kind = normalForceLawFromName(m.law == "hunt_crossley" ? "hunt_crossley" : "linear");
+  co.law.clamp_nonnegative = m.law != "linear";
+  co.law.hc_exponent = m.hc_exponent;
+  co.law.hc_dissipation_s_per_m = m.hc_c_s_per_m;
+  co.friction = m.friction;
+  co.friction_transition_velocity_m_per_s = m.transition_velocity_m_per_s;
+  return co;
+}
+
+std::vector<std::string> actuatedNames(const HandModel& model) {
+  std::vector<std::string> out;
+  for (int a : model.actuatedJoints()) out.push_back(model.joints()[a].name);
+  return out;
+}
+
+int actuatedIndex(const Config& cfg, const HandModel& model, const std::string& key, const std::string& name) {
+  const std::vector<std::string> act = actuatedNames(model);
+  for (size_t a = 0; a < act.size(); ++a)
+    if (act[a] == name) return static_cast<int>(a);
+  for (const auto& j : model.joints())
+    if (j.name == name && j.coupled)
+      configFail(cfg, key + "." + name,
+                 "is coupled to '" + model.joints()[j.leader].name + "' (set the leader, or hand.coupled: false)");
+  configFail(cfg, key + "." + name, "no such actuated joint in " + cfg.hand.urdf);
+}
+
+std::string degText(double rad) { return formatDouble(std::round(rad * 180 / M_PI * 1e6) / 1e6) + "°"; }
+
+void checkJointLimits(const Config& cfg, const HandModel& model, const std::string& key, const std::string& name,
+                      double q) {
+  const JointInfo& j = model.joints()[model.jointIndex(name)];
+  if (j.has_limits && (q < j.lower - 1e-12 || q > j.upper + 1e-12))
+    configFail(cfg, key + "." + name,
+               degText(q) + " is outside the joint limits [" + degText(j.lower) + ", " + degText(j.upper) + "]");
+}
+
+void initialActuatedState(const Config& cfg, const HandModel& model, SimTK::Vector& q0, SimTK::Vector& u0) {
+  q0 = SimTK::Vector(model.numActuated(), 0.0);
+  u0 = SimTK::Vector(model.numActuated(), 0.0);
+  for (const auto& [name, q] : cfg.initial.q_rad) {
+    q0[actuatedIndex(cfg, model, "initial.q_deg", name)] = q;
+    checkJointLimits(cfg, model, "initial.q_deg", name, q);
+  }
+  for (const auto& [name, u] : cfg.initial.u_rad_per_s) u0[actuatedIndex(cfg, model, "initial.qdot_deg_per_s", name)] = u;
+}
+
+std::vector<ContactPointSpec> sampledContactPoints(const Config& cfg, const HandDescription& desc,
+                                                   const std::function<double(const std::string&)>& mu_of,
+                                                   std::vector<std::string>* point_links) {
+  const ContactSamplingConfig& c = cfg.contact_points;
+  std::vector<std::string> links = c.links;
+  if (links.empty())
+    for (const auto& l : desc.links)
+      if (!l.collisions.empty()) links.push_back(l.name);
+  LinkContactSampling sampling;
+  sampling.spacing_m = c.spacing_m;
+  sampling.box_sphere_radius_m = c.sphere_radius_m;
+  sampling.box_faces = c.faces;
+  std::vector<ContactPointSpec> points;
+  for (const std::string& l : links) {
+    if (desc.findLink(l) < 0) configFail(cfg, "contact_points.links", "no link '" + l + "' in " + cfg.hand.urdf);
+    std::vector<ContactPointSpec> pl;
+    try {
+      pl = linkContactPoints(desc, l, sampling);
+    } catch (const std::invalid_argument& e) {
+      configFail(cfg, "contact_points", e.what());
+    }
+    const double mu = mu_of(l);
+    for (ContactPointSpec& p : pl) {
+      p.mu_static = p.mu_dynamic = mu;
+      if (point_links) point_links->push_back(l);
+      points.push_back(p);
+    }
+  }
+  if (points.empty()) configFail(cfg, "contact_points.links", "no collision geometry on the listed links");
+  return points;
+}
+
+}  // namespace handsim

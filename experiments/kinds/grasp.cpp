@@ -1,0 +1,384 @@
+#include "experiments/kinds/grasp.h"
+
+#include <cmath>
+#include <set>
+
+#include "contact/contact_object.h"
+#include "contact/friction_table.h"
+#include "contact/grasp_wrench_space.h"
+#include "control/auto_grasp.h"
+#include "experiments/config_schema.h"
+#include "experiments/experiment.h"
+#include "experiments/kinds/common.h"
+
+using nlohmann::ordered_json;
+
+namespace handsim {
+
+namespace {
+
+constexpr double kDeg = M_PI / 180;
+
+struct GraspMaterials {
+  std::string table;                                  ///< friction table (default contact/materials.yaml)
+  std::string links_default = "rubber";
+  std::map<std::string, std::string> links;           ///< per link
+};
+
+struct AutoGraspConfig {
+  std::map<std::string, double> velocity_rad_per_s;   ///< config: velocity_deg_per_s (actuated joints)
+  double kp_Nm_per_rad = 2, kd_Nms_per_rad = 0.05, torque_limit_Nm = 1, grip_torque_Nm = 0.2;
+  std::vector<std::string> breakaway;                 ///< follower joints with a clutch
+  double breakaway_torque_Nm = 0.3;
+  std::optional<double> reverse_at_s;
+};
+
+struct GraspConfig : KindConfig {
+  GraspMaterials materials;
+  std::string friction = "table";                     ///< table | object
+  AutoGraspConfig auto_grasp;
+  long cone_edges = kDefaultConeEdges;
+};
+
+Section<GraspConfig> graspSection() {
+  Section<GraspMaterials> m;
+  m.file("table", &GraspMaterials::table, false)
+      .text("links_default", &GraspMaterials::links_default, "rubber")
+      .textMap("links", &GraspMaterials::links);
+  using A = AutoGraspConfig;
+  Section<A> a;
+  a.numberMap("velocity_deg_per_s", &A::velocity_rad_per_s, kDeg)
+      .num("kp_Nm_per_rad", &A::kp_Nm_per_rad, 2, Check::NonNegative)
+      .num("kd_Nms_per_rad", &A::kd_Nms_per_rad, 0.05, Check::NonNegative)
+      .num("torque_limit_Nm", &A::torque_limit_Nm, 1, Check::Positive)
+      .num("grip_torque_Nm", &A::grip_torque_Nm, 0.2, Check::NonNegative)
+      .names("breakaway", &A::breakaway)
+      .num("breakaway_torque_Nm", &A::breakaway_torque_Nm, 0.3, Check::NonNegative)
+      .optNum("reverse_at_s", &A::reverse_at_s, Check::Positive);
+  a.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, A& c) {
+    if (c.velocity_rad_per_s.empty()) r.fail(n, p + ".velocity_deg_per_s", "required: joint: closing velocity");
+  });
+  Section<GraspConfig> s;
+  s.sub("materials", &GraspConfig::materials, m)
+      .choice("friction", &GraspConfig::friction, "table", {"table", "object"})
+      .sub("auto_grasp", &GraspConfig::auto_grasp, a)
+      .integer("cone_edges", &GraspConfig::cone_edges, kDefaultConeEdges, 3);
+  return s;
+}
+
+Eigen::Vector3d eig(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
+
+struct GraspRun : ExperimentRun {
+  const GraspConfig* gc = nullptr;
+  std::unique_ptr<HandModel> plant;
+  std::unique_ptr<ContactModel> contacts;
+  AutoGraspController* grasp = nullptr;
+  std::vector<std::string> point_link, motors, link_names;
+  std::vector<double> point_mu;
+  double max_radius_m = 0;               // rho: largest COG-to-surface distance
+  Eigen::Vector3d p_OCog{0, 0, 0};       // centre of mass of the object in O
+  SimTK::State s0;
+  CsvTable quality, contact_rows;
+
+  const HandModel& model() const override { return *plant; }
+  SimTK::State& state() override { return s0; }
+  EventFunctions events() const override;
+  std::vector<std::string> columns() const override;
+  void sample(const SimTK::State& s, double* row) override;
+  void finish(const SimTK::State& final_state, bool ok, RunResults& out) override;
+  std::vector<GraspContact> activeContacts(const SimTK::State& s, std::vector<int>* which = nullptr) const;
+};
+
+// mu of each link with the object: the material table, or the object's own mu.
+std::function<double(const std::string&)> frictionOf(const Config& cfg, const HandDescription& desc) {
+  const GraspConfig& g = cfg.ownAs<GraspConfig>();
+  if (g.friction == "object") return [](const std::string&) { return -1.0; };
+  FrictionTable table;
+  try {
+    table = loadFrictionTable(g.materials.table.empty() ? defaultFrictionTablePath() : g.materials.table);
+  } catch (const std::invalid_argument& e) {
+    configFail(cfg, "grasp.materials.table", e.what());
+  }
+  for (const auto& [link, mat] : g.materials.links)
+    if (desc.findLink(link) < 0) configFail(cfg, "grasp.materials.links." + link, "no link '" + link + "' in " + cfg.hand.urdf);
+  const std::string object_material = cfg.objects.front().material;
+  if (!table.materials.count(object_material))
+    configFail(cfg, "objects.0.material", "unknown material '" + object_material + "' (not in " + table.source + ")");
+  return [table, g, object_material, &cfg](const std::string& link) {
+    auto it = g.materials.links.find(link);
+    const std::string mat = it == g.materials.links.end() ? g.materials.links_default : it->second;
+    const std::string key = it == g.materials.links.end() ? "grasp.materials.links_default" : "grasp.materials.links." + link;
+    if (!table.materials.count(mat)) configFail(cfg, key, "unknown material '" + mat + "' (not in " + table.source + ")");
+    try {
+      return frictionCoefficient(table, mat, object_material);
+    } catch (const std::invalid_argument& e) {
+      configFail(cfg, key, e.what());
+    }
+  };
+}
+
+AutoGraspOptions autoGraspOptions(const Config& cfg, GraspRun& run) {
+  const AutoGraspConfig& a = cfg.ownAs<GraspConfig>().auto_grasp;
+  AutoGraspOptions ao;
+  ao.motors.resize(run.motors.size());
+  for (auto& m : ao.motors) {
+    m.kp = a.kp_Nm_per_rad;
+    m.kd = a.kd_Nms_per_rad;
+    m.torque_limit = a.torque_limit_Nm;
+    m.grip_torque = a.grip_torque_Nm;
+  }
+  for (const auto& [name, v] : a.velocity_rad_per_s)
+    ao.motors[actuatedIndex(cfg, *run.plant, "grasp.auto_grasp.velocity_deg_per_s", name)].velocity = v;
+  for (const std::string& f : a.breakaway) ao.breakaway.push_back({f, a.breakaway_torque_Nm});
+  ao.reverse_at_s = a.reverse_at_s ? *a.reverse_at_s : INFINITY;
+  const GraspRun* rp = &run;
+  ao.contact_status = [rp](const SimTK::State& s, std::vector<bool>& in_contact) {
+    const std::vector<ContactReport> rep = rp->contacts->report(s);
+    for (size_t i = 0; i < rep.size(); ++i)
+      if (rep[i].active)
+        for (size_t l = 0; l < rp->link_names.size(); ++l)
+          if (rp->link_names[l] == rp->point_link[i]) in_contact[l] = true;
+  };
+  return ao;
+}
+
+// The object must start clear of the hand: no contact point inside it, its centre in no link box.
+void checkClearAtStart(const Config& cfg, const HandDescription& desc, const GraspRun& run, const ContactObjectSpec& obj) {
+  try {
+    run.contacts->checkInitialState(run.s0);
+  } catch (const std::invalid_argument& e) {
+    configFail(cfg, "objects.0.position_mm", std::string("the object overlaps the hand at start: ") + e.what());
+  }
+  for (const auto& l : desc.links)
+    for (const CollisionShape& c : l.collisions) {
+      if (c.kind != CollisionShape::Kind::Box) continue;
+      const LinkInfo& li = run.plant->link(l.name);
+      const SimTK::Transform X_WG = run.plant->matter().getMobilizedBody(li.mobod).getBodyTransform(run.s0) * li.X_BL * c.X_LG;
+      const SimTK::Vec3 p_G = ~X_WG * (obj.X_WO * objectCenterOfMass(obj));
+      if (std::abs(p_G[0]) < c.box_size_m[0] / 2 && std::abs(p_G[1]) < c.box_size_m[1] / 2 &&
+          std::abs(p_G[2]) < c.box_size_m[2] / 2)
+        configFail(cfg, "objects.0.position_mm", "the object overlaps the hand at start: its centre is inside link '" + l.name + "'");
+    }
+}
+
+std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
+  auto run = std::make_unique<GraspRun>();
+  run->gc = &cfg.ownAs<GraspConfig>();
+  if (cfg.objects.size() != 1) configFail(cfg, "objects", "kind grasp: exactly one object expected");
+  if (cfg.objects[0].shape == "half_space") configFail(cfg, "objects.0.shape", "kind grasp: a solid (box, sphere, cylinder, mesh)");
+  if (cfg.integrator.name != "cvode")
+    configFail(cfg, "integrator.name", "kind grasp needs root finding (contact onset, breakaway): use cvode");
+  const auto desc = handDescription(cfg);
+  run->plant = std::make_unique<HandModel>(*desc, modelOptions(cfg.hand));
+  HandModel& model = *run->plant;
+  run->motors = actuatedNames(model);
+  for (const auto& l : model.links()) run->link_names.push_back(l.name);
+  std::vector<ContactPointSpec> points = sampledContactPoints(cfg, *desc, frictionOf(cfg, *desc), &run->point_link);
+  for (const auto& p : points) run->point_mu.push_back(p.mu_static >= 0 ? p.mu_static : cfg.objects[0].mu);
+  const ContactObjectSpec obj = toContactObjectSpec(cfg.objects[0]);
+  run->max_radius_m = objectMaxRadius(obj);
+  run->p_OCog = eig(objectCenterOfMass(obj));
+  try {
+    run->contacts = std::make_unique<ContactModel>(model, std::vector<ContactObjectSpec>{obj}, points,
+                                                   contactOptions(cfg.contact_model));
+    run->grasp = &addAutoGrasp(model, autoGraspOptions(cfg, *run));
+  } catch (const std::invalid_argument& e) {
+    configFail(cfg, run->grasp ? "grasp.auto_grasp" : "objects.0", e.what());
+  }
+  model.finalize();
+  run->s0 = model.makeState();
+  SimTK::Vector q0, u0;
+  initialActuatedState(cfg, model, q0, u0);
+  setActuatedQ(model, run->s0, q0);
+  setActuatedU(model, run->s0, u0);
+  model.system().realize(run->s0, SimTK::Stage::Velocity);
+  checkClearAtStart(cfg, *desc, *run, obj);
+  run->quality.header = {"time_s", "num_contacts", "force_closure", "epsilon", "volume", "worst_fx", "worst_fy",
+                         "worst_fz", "worst_tx", "worst_ty", "worst_tz", "breakaways"};
+  run->contact_rows.header = {"time_s", "link", "point", "px_O_m", "py_O_m", "pz_O_m", "nx_O", "ny_O", "nz_O", "fn_N", "mu"};
+  return run;
+}
+
+EventFunctions GraspRun::events() const {
+  // the contact pairs' signed distances, then the auto-grasp's
+  const EventFunctions ce = contacts->eventFunctions();
+  const AutoGraspController* ag = grasp;
+  const int nce = ce.count;
+  EventFunctions ev;
+  ev.count = nce + ag->eventCount();
+  ev.eval = [ce, ag, nce](const SimTK::State& s, double* g) {
+    ce.eval(s, g);
+    ag->evalEvents(s, g + nce);
+  };
+  ev.on_start = [ce, ag](SimTK::State& s) {
+    ce.on_start(s);
+    ag->onStart(s);
+  };
+  ev.on_root = [ce, ag, nce](SimTK::State& s, const int* dirs) {
+    ce.on_root(s, dirs);
+    ag->onRoot(s, dirs + nce);
+  };
+  ev.on_end = ce.on_end;
+  return ev;
+}
+
+std::vector<std::string> GraspRun::columns() const {
+  std::vector<std::string> h;
+  for (const auto& n : motors) h.push_back(n + "_qref_rad");
+  for (const auto& n : motors) h.push_back(n + "_tau_Nm");
+  for (const auto& n : motors) h.push_back(n + "_stopped");
+  for (const auto& f : gc->auto_grasp.breakaway) h.push_back(f + "_engaged");
+  return h;
+}
+
+// Active contacts in the object frame: p_O, inward normal n_O = -R_OW n_W.
+std::vector<GraspContact> GraspRun::activeContacts(const SimTK::State& s, std::vector<int>* which) const {
+  std::vector<GraspContact> out;
+  const std::vector<ContactReport> rep = contacts->report(s);
+  const SimTK::Transform X_WO = objectPoseInWorld(*plant, s, contacts->objects().front());
+  for (size_t i = 0; i < rep.size(); ++i) {
+    if (!rep[i].active) continue;
+    GraspContact g;
+    g.p_O = eig(~X_WO * rep[i].p_WContact);
+    g.n_O = -eig(~X_WO.R() * rep[i].n_W).normalized();
+    g.mu = point_mu[i];
+    out.push_back(g);
+    if (which) which->push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+void GraspRun::sample(const SimTK::State& s, double* row) {
+  const AutoGraspStatus st = grasp->status(s);
+  size_t c = 0;
+  for (const auto& m : st.motors) row[c++] = m.q_ref;
+  for (const auto& m : st.motors) row[c++] = m.tau;
+  for (const auto& m : st.motors) row[c++] = m.mode == MotorMode::Stopped ? 1 : 0;
+  int breakaways = 0;
+  for (const auto& b : st.clutches) {
+    row[c++] = b.engaged ? 1 : 0;
+    breakaways += b.breakaways;
+  }
+  std::vector<int> which;
+  const std::vector<GraspContact> gcs = activeContacts(s, &which);
+  const GwsResult q = evaluateGrasp(gcs, p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
+  const Wrench6& w = q.worst_direction;
+  quality.row({s.getTime(), static_cast<double>(gcs.size()), q.force_closure ? 1.0 : 0.0, q.epsilon, q.volume, w[0], w[1],
+               w[2], w[3], w[4], w[5], static_cast<double>(breakaways)});
+  const std::vector<ContactReport> rep = contacts->report(s);
+  for (size_t k = 0; k < gcs.size(); ++k) {
+    const int i = which[k];
+    contact_rows.rowText({formatDouble(s.getTime()), point_link[i], rep[i].point, formatDouble(gcs[k].p_O[0]),
+                          formatDouble(gcs[k].p_O[1]), formatDouble(gcs[k].p_O[2]), formatDouble(gcs[k].n_O[0]),
+                          formatDouble(gcs[k].n_O[1]), formatDouble(gcs[k].n_O[2]), formatDouble(rep[i].normal_force_N),
+                          formatDouble(gcs[k].mu)});
+  }
+}
+
+ordered_json polytopeJson(const Polytope3& p, const std::string& what) {
+  ordered_json j;
+  j["slice"] = what;
+  j["empty_reason"] = p.empty_reason;
+  ordered_json v = ordered_json::array(), t = ordered_json::array();
+  for (const auto& x : p.vertices) v.push_back({x[0], x[1], x[2]});
+  for (const auto& x : p.triangles) t.push_back({x[0], x[1], x[2]});
+  j["vertices"] = v;
+  j["triangles"] = t;
+  return j;
+}
+
+ordered_json numberOrNull(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+
+// quality.json: the final grasp, its contacts, clutches and motors.
+ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsResult& q) {
+  std::vector<int> which;
+  const std::vector<GraspContact> gcs = run.activeContacts(s, &which);
+  const std::vector<ContactReport> rep = run.contacts->report(s);
+  const AutoGraspStatus st = run.grasp->status(s);
+  ordered_json qj;
+  qj["time_s"] = s.getTime();
+  qj["force_closure"] = q.force_closure;
+  qj["epsilon"] = q.epsilon;
+  qj["min_facet_margin"] = q.min_facet_margin;
+  qj["volume"] = q.volume;
+  const Wrench6& w = q.worst_direction;
+  qj["worst_case_wrench"] = {w[0], w[1], w[2], w[3], w[4], w[5]};
+  qj["degenerate_reason"] = q.degenerate_reason;
+  qj["cone_edges"] = run.gc->cone_edges;
+  qj["max_radius_m"] = run.max_radius_m;
+  qj["cog_O_m"] = {run.p_OCog[0], run.p_OCog[1], run.p_OCog[2]};
+  ordered_json cj = ordered_json::array();
+  for (size_t k = 0; k < gcs.size(); ++k) {
+    const auto& g = gcs[k];
+    cj.push_back({{"link", run.point_link[which[k]]}, {"point", rep[which[k]].point}, {"p_O_m", {g.p_O[0], g.p_O[1], g.p_O[2]}},
+                  {"n_O", {g.n_O[0], g.n_O[1], g.n_O[2]}}, {"fn_N", rep[which[k]].normal_force_N}, {"mu", g.mu}});
+  }
+  qj["contacts"] = cj;
+  ordered_json bj = ordered_json::array();
+  for (const auto& b : st.clutches)
+    bj.push_back({{"follower", b.follower}, {"engaged", b.engaged}, {"breakaways", b.breakaways},
+                  {"first_breakaway_s", numberOrNull(b.first_breakaway_s)}, {"reengagements", b.reengagements}});
+  qj["breakaway"] = bj;
+  ordered_json mj = ordered_json::array();
+  for (size_t a = 0; a < st.motors.size(); ++a) {
+    const MotorStatus& m = st.motors[a];
+    mj.push_back({{"joint", run.motors[a]}, {"stopped", m.mode == MotorMode::Stopped}, {"stop_time_s", numberOrNull(m.stop_time_s)},
+                  {"stopped_by_link", m.stopped_by_link >= 0 ? run.link_names[m.stopped_by_link] : ""}});
+  }
+  qj["motors"] = mj;
+  return qj;
+}
+
+void GraspRun::finish(const SimTK::State& s, bool, RunResults& out) {
+  const GraspWrenchSpace gws = computeL1Gws(activeContacts(s), p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
+  const GwsResult& q = gws.quality;
+  const ordered_json qj = qualityJson(*this, s, q);
+  std::set<std::string> links;
+  for (const auto& c : qj["contacts"]) links.insert(c["link"].get<std::string>());
+  int breakaways = 0;
+  double first = INFINITY;
+  for (const auto& b : grasp->status(s).clutches) {
+    breakaways += b.breakaways;
+    if (b.breakaways > 0) first = std::min(first, b.first_breakaway_s);
+  }
+  out.metrics = {{"force_closure", q.force_closure ? 1 : 0}, {"epsilon", q.epsilon}, {"volume", q.volume},
+                 {"min_facet_margin", numberOrNull(q.min_facet_margin)}, {"num_contacts", qj["contacts"].size()},
+                 {"links_in_contact", links.size()}, {"breakaways", breakaways}, {"first_breakaway_s", numberOrNull(first)}};
+  out.meta["contact_points"] = contacts->numPoints();
+  out.files.emplace_back("grasp.csv", quality.text());
+  out.files.emplace_back("contacts.csv", contact_rows.text());
+  out.files.emplace_back("quality.json", qj.dump(2) + "\n");
+  out.files.emplace_back("gws_force.json",
+                         polytopeJson(forceSpaceSlice(gws), "force space at zero torque (f per unit normal force)").dump() + "\n");
+  out.files.emplace_back("gws_torque.json", polytopeJson(torqueSpaceSlice(gws), "torque space at zero force (tau / rho)").dump() + "\n");
+}
+
+class GraspKind : public ExperimentKind {
+ public:
+  std::string name() const override { return "grasp"; }
+  std::vector<std::string> sharedSections() const override {
+    return {"hand", "initial", "objects", "contact_points", "contact_model", "integrator", "duration_s",
+            "sample_interval_s", "output"};
+  }
+  std::shared_ptr<const KindConfig> parseOwn(const ConfigReader& r, const YAML::Node& section,
+                                             YAML::Node& record) const override {
+    if (!section) r.fail(YAML::Node(), "grasp", "required section for kind 'grasp' (grasp.auto_grasp.velocity_deg_per_s)");
+    auto c = std::make_shared<GraspConfig>();
+    record = graspSection().parse(r, section, "grasp", *c);
+    return c;
+  }
+  std::vector<std::string> extraFiles() const override {
+    return {"grasp.csv", "contacts.csv", "quality.json", "gws_force.json", "gws_torque.json"};
+  }
+  std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
+  std::string plotCommand(const std::string& dir) const override { return "gws_figures.py " + dir; }
+};
+
+}  // namespace
+
+const ExperimentKind& graspKind() {
+  static const GraspKind kind;
+  return kind;
+}
+
+}  // namespace handsim

@@ -1,0 +1,340 @@
+#include "experiments/kinds/trajectory.h"
+
+#include <cmath>
+
+#include "control/computed_torque.h"
+#include "control/finger_ik.h"
+#include "control/task_space_control.h"
+#include "experiments/experiment.h"
+#include "experiments/config_reader.h"
+#include "experiments/kinds/common.h"
+#include "experiments/metrics.h"
+#include "model/model_error.h"
+
+namespace handsim {
+
+namespace {
+
+std::string fingerOf(const std::string& tip_link) {
+  const std::string suffix = "_tip";
+  if (tip_link.size() > suffix.size() && tip_link.compare(tip_link.size() - suffix.size(), suffix.size(), suffix) == 0)
+    return tip_link.substr(0, tip_link.size() - suffix.size());
+  return "finger";
+}
+
+double perJointValue(const Config& cfg, const PerJoint& pj, const std::string& key, const std::string& joint,
+                     const std::vector<std::string>& names, double fallback) {
+  for (const auto& [name, v] : pj.by_joint)
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      configFail(cfg, key + "." + name, "not an actuated joint of the hand");
+  if (pj.all) return *pj.all;
+  auto it = pj.by_joint.find(joint);
+  return it == pj.by_joint.end() ? fallback : it->second;
+}
+
+// The fingertip path of a Cartesian controller: from where the tip starts to the target.
+std::shared_ptr<const CartesianReference> cartesianPath(const ControllerConfig& k, const SimTK::Vec3& p0_W) {
+  const SimTK::Vec3 pf_W = toVec3(k.target->xyz_m);
+  if (k.reference == "exponential") return makeCartesianExponential(p0_W, pf_W, k.time_constant_s);
+  if (k.reference == "step") return makeCartesianStep(p0_W, pf_W, 0.0);
+  return makeCartesianMinimumJerk(p0_W, pf_W, 0.0, k.move_time_s);
+}
+
+// Analytic IK for the target link: the planar finger (j1, j2) or a Barrett finger (fk_tip).
+std::shared_ptr<const FingerIk> fingerIkFor(const Config& cfg, const HandModel& model, const std::string& link) {
+  for (BarrettFinger f : {BarrettFinger::F1, BarrettFinger::F2, BarrettFinger::F3}) {
+    std::string name = barrettFingerName(f);
+    name[0] = 'f';
+    if (link == name + "_tip") return makeBarrettFingerIk(model, f);
+  }
+  try {
+    return makePlanarFingerIk(model);
+  } catch (const std::invalid_argument& e) {
+    configFail(cfg, "controller.target_mm.link",
+               "no analytic IK for link '" + link + "' (planar finger 'tip' or Barrett 'f1_tip'/'f2_tip'/'f3_tip'): " + e.what());
+  }
+}
+
+// Task-axis gains: Kp = ωn², Kd = 2ζωn on every axis, or the per-axis lists.
+void taskGains(const Config& cfg, std::vector<double>& kp, std::vector<double>& kd) {
+  const ControllerConfig& k = cfg.controller;
+  if (k.omega_n_rad_per_s) {
+    kp = {*k.omega_n_rad_per_s * *k.omega_n_rad_per_s};
+    kd = {2 * k.zeta * *k.omega_n_rad_per_s};
+  } else if (!k.task_kp_per_s2.empty() && !k.task_kd_per_s.empty()) {
+    kp = k.task_kp_per_s2;
+    kd = k.task_kd_per_s;
+  } else {
+    configFail(cfg, "controller", "kind task_space: give omega_n_rad_per_s (and zeta), or task_kp_per_s2 and task_kd_per_s");
+  }
+}
+
+struct TrajectoryRun : ExperimentRun {
+  std::shared_ptr<const HandDescription> desc;
+  std::unique_ptr<HandModel> plant;
+  std::unique_ptr<ContactModel> contacts;
+  HandController* controller = nullptr;   // owned by the plant's force subsystem
+  std::vector<std::string> actuated, tips, pair_names;
+  std::string cartesian_tip;              // Cartesian controllers: the controlled fingertip link
+  SimTK::Vector q0, qf;                   // actuated initial / final target
+  SimTK::State s0;
+  std::unique_ptr<MetricsAccumulator> metrics;
+  std::vector<double> err, qa, tip_err, fn;
+
+  const HandModel& model() const override { return *plant; }
+  SimTK::State& state() override { return s0; }
+  EventFunctions events() const override { return contacts ? contacts->eventFunctions() : EventFunctions{}; }
+  std::vector<std::string> columns() const override;
+  void sample(const SimTK::State& s, double* row) override;
+  void finish(const SimTK::State& final_state, bool ok, RunResults& out) override;
+};
+
+HandController* addCartesianController(const Config& cfg, TrajectoryRun& run, const JointGains& gains,
+                                       const ControllerOptions& copt) {
+  const ControllerConfig& k = cfg.controller;
+  if (!k.target) configFail(cfg, "controller.target_mm", "required for controller kind '" + k.kind + "'");
+  HandModel& model = *run.plant;
+  try {
+    model.link(k.target->link);
+  } catch (const ModelError&) {
+    configFail(cfg, "controller.target_mm.link", "no link '" + k.target->link + "' in " + cfg.hand.urdf);
+  }
+  // Where the fingertip starts: the same hand, no forces, at the initial q.
+  HandModel probe(*run.desc, modelOptions(cfg.hand));
+  probe.finalize();
+  SimTK::State s = probe.makeState();
+  setActuatedQ(probe, s, run.q0);
+  probe.system().realize(s, SimTK::Stage::Position);
+  const auto path = cartesianPath(k, stationLocationInWorld(probe, s, k.target->link, SimTK::Vec3(0)));
+  if (k.kind == "ik_cartesian") {
+    std::vector<CartesianIkTask> tasks{{fingerIkFor(cfg, model, k.target->link), path}};
+    return &addIkComputedTorque(model, tasks, makeJointConstant(run.q0), cfg.duration_s, gains, copt);
+  }
+  const StationTask task = fingertipTask(model, k.target->link);
+  if (k.kind == "task_space") {
+    TaskSpaceGains g;
+    std::vector<double> kp, kd;  // SHIM until control/ per-axis gains land
+    taskGains(cfg, kp, kd);
+    g.kp_per_s2 = kp.front();
+    g.kd_per_s = kd.front();
+    g.null_damping_Nms = k.null_space_damping_Nms;
+    return &addTaskSpaceComputedTorque(model, task, path, g, copt);
+  }
+  if (k.stiffness_N_per_m.empty() || k.damping_N_s_per_m.empty())
+    configFail(cfg, "controller", "kind jacobian_transpose: give stiffness_N_per_m and damping_N_s_per_m (per task axis)");
+  JacobianTransposeGains g;
+  g.stiffness_N_per_m = k.stiffness_N_per_m.front();  // SHIM
+  g.damping_Ns_per_m = k.damping_N_s_per_m.front();
+  g.joint_damping_Nms = k.joint_damping_Nms;
+  return &addJacobianTransposePd(model, task, path, g, copt);
+}
+
+JointGains jointGains(const Config& cfg, const TrajectoryRun& run) {
+  const ControllerConfig& k = cfg.controller;
+  if (k.omega_n_rad_per_s) return uniformGains(static_cast<int>(run.actuated.size()), *k.omega_n_rad_per_s, k.zeta);
+  JointGains gains;
+  if (k.kind == "task_space" || k.kind == "jacobian_transpose") return gains;  // task-axis gains instead
+  if (k.kp.empty() || k.kd.empty()) configFail(cfg, "controller", "give omega_n_rad_per_s (and zeta), or kp and kd");
+  for (const auto& n : run.actuated) {
+    gains.kp_per_s2.push_back(perJointValue(cfg, k.kp, "controller.kp", n, run.actuated, NAN));
+    gains.kd_per_s.push_back(perJointValue(cfg, k.kd, "controller.kd", n, run.actuated, NAN));
+    if (std::isnan(gains.kp_per_s2.back()) || std::isnan(gains.kd_per_s.back()))
+      configFail(cfg, "controller.kp/kd", "no gain for joint '" + n + "'");
+  }
+  return gains;
+}
+
+ControllerOptions controllerOptions(const Config& cfg, const TrajectoryRun& run) {
+  const ControllerConfig& k = cfg.controller;
+  ControllerOptions copt;
+  copt.mismatch.mass_scale = k.mismatch.mass_scale;
+  copt.mismatch.length_scale = k.mismatch.length_scale;
+  const int na = static_cast<int>(run.actuated.size());
+  if (k.effort_limit == "urdf") return copt.torque_limit = torqueLimitsFromUrdf(*run.plant), copt;
+  copt.torque_limit.assign(na, INFINITY);
+  if (k.effort_limit == "values")
+    for (int a = 0; a < na; ++a)
+      copt.torque_limit[a] = perJointValue(cfg, k.effort_limit_Nm, "controller.effort_limit_Nm", run.actuated[a],
+                                           run.actuated, INFINITY);
+  return copt;
+}
+
+void addController(const Config& cfg, TrajectoryRun& run) {
+  const ControllerConfig& k = cfg.controller;
+  if (k.kind == "none") return;
+  const JointGains gains = jointGains(cfg, run);
+  const ControllerOptions copt = controllerOptions(cfg, run);
+  try {
+    if (k.kind == "joint_ct") {
+      std::shared_ptr<const JointReference> ref;
+      if (k.reference == "exponential") ref = makeJointExponential(run.q0, run.qf, k.time_constant_s);
+      else if (k.reference == "step") ref = makeJointStep(run.q0, run.qf, 0.0);
+      else ref = makeJointMinimumJerk(run.q0, run.qf, 0.0, k.move_time_s);
+      run.controller = &addJointComputedTorque(*run.plant, ref, gains, copt);
+    } else {
+      run.cartesian_tip = k.target ? k.target->link : "";
+      run.controller = addCartesianController(cfg, run, gains, copt);
+    }
+  } catch (const std::invalid_argument& e) {
+    configFail(cfg, "controller", e.what());
+  }
+}
+
+void addContacts(const Config& cfg, TrajectoryRun& run) {
+  if (cfg.objects.empty()) {
+    if (!cfg.contacts.empty()) configFail(cfg, "contacts", "contact points given but no objects");
+    return;
+  }
+  if (cfg.contacts.empty()) configFail(cfg, "contacts", "objects given but no contact points on the hand");
+  std::vector<ContactObjectSpec> objs;
+  for (const auto& o : cfg.objects) objs.push_back(toContactObjectSpec(o));
+  std::vector<ContactPointSpec> pts;
+  for (size_t i = 0; i < cfg.contacts.size(); ++i) {
+    const ContactPointConfig& c = cfg.contacts[i];
+    try {
+      run.plant->link(c.link);
+    } catch (const ModelError&) {
+      configFail(cfg, "contacts." + std::to_string(i) + ".link", "no link '" + c.link + "' in " + cfg.hand.urdf);
+    }
+    pts.push_back({c.name, c.link, toVec3(c.point_m), c.radius_m});
+  }
+  try {
+    run.contacts = std::make_unique<ContactModel>(*run.plant, objs, pts, contactOptions(cfg.contact_model));
+  } catch (const std::invalid_argument& e) {
+    configFail(cfg, "objects", e.what());
+  }
+  for (const auto& p : run.contacts->points())
+    for (const auto& o : run.contacts->objects())
+      run.pair_names.push_back(objs.size() == 1 ? p.name : p.name + "_" + o.spec.name);
+}
+
+std::unique_ptr<TrajectoryRun> buildRun(const Config& cfg) {
+  auto run = std::make_unique<TrajectoryRun>();
+  run->desc = handDescription(cfg);
+  run->plant = std::make_unique<HandModel>(*run->desc, modelOptions(cfg.hand));
+  HandModel& model = *run->plant;
+  run->actuated = actuatedNames(model);
+  for (const auto& l : model.links())
+    if (l.name.size() >= 3 && l.name.compare(l.name.size() - 3, 3, "tip") == 0) run->tips.push_back(l.name);
+  SimTK::Vector u0;
+  initialActuatedState(cfg, model, run->q0, u0);
+  run->qf = run->q0;
+  for (const auto& [name, q] : cfg.controller.targets_rad) {
+    run->qf[actuatedIndex(cfg, model, "controller.targets_deg", name)] = q;
+    checkJointLimits(cfg, model, "controller.targets_deg", name, q);
+  }
+  addContacts(cfg, *run);
+  addController(cfg, *run);
+  model.finalize();
+  run->s0 = model.makeState();
+  setActuatedQ(model, run->s0, run->q0);
+  setActuatedU(model, run->s0, u0);
+  model.system().realize(run->s0, SimTK::Stage::Velocity);
+  if (run->contacts) {
+    try {
+      run->contacts->checkInitialState(run->s0);
+    } catch (const std::invalid_argument& e) {
+      configFail(cfg, "objects", e.what());
+    }
+  }
+  const bool ctrl = run->controller != nullptr;
+  std::vector<double> q0v(run->q0.begin(), run->q0.end()), qfv(run->qf.begin(), run->qf.end());
+  run->metrics = std::make_unique<MetricsAccumulator>(cfg.duration_s, ctrl ? q0v : std::vector<double>{},
+                                                      ctrl ? qfv : std::vector<double>{});
+  return run;
+}
+
+std::vector<std::string> TrajectoryRun::columns() const {
+  std::vector<std::string> h;
+  if (controller) {
+    for (const auto& n : actuated) h.push_back(n + "_qdes_rad");
+    for (const auto& n : actuated) h.push_back(n + "_tau_Nm");
+    h.push_back("saturated_dofs");
+  }
+  for (const auto& t : tips)
+    for (const char* ax : {"x", "y", "z"}) h.push_back(fingerOf(t) + "_tip_" + ax + "_m");
+  if (!cartesian_tip.empty())
+    for (const char* ax : {"x", "y", "z"}) h.push_back(fingerOf(cartesian_tip) + "_tipdes_" + ax + "_m");
+  for (const auto& n : pair_names) {
+    h.push_back(n + "_depth_m");
+    h.push_back(n + "_fn_N");
+  }
+  return h;
+}
+
+void TrajectoryRun::sample(const SimTK::State& s, double* row) {
+  size_t c = 0;
+  err.clear();
+  qa.clear();
+  tip_err.clear();
+  fn.clear();
+  bool saturated = false;
+  SimTK::Vec3 p_des(NAN);
+  const int na = static_cast<int>(actuated.size());
+  if (controller) {
+    const ControlSample cs = controller->sample(s);
+    for (int a = 0; a < na; ++a) row[c++] = cs.q_des.size() == na ? cs.q_des[a] : NAN;
+    for (int a = 0; a < na; ++a) row[c++] = cs.tau[a];
+    row[c++] = cs.numSaturated();
+    saturated = cs.numSaturated() > 0;
+    for (int a = 0; a < na; ++a) {
+      qa.push_back(cs.q[a]);
+      if (cs.q_des.size() == na) err.push_back(cs.q_des[a] - cs.q[a]);
+    }
+    for (size_t i = 0; i < cs.p_des_W.size() && i < cs.p_W.size(); ++i) tip_err.push_back((cs.p_des_W[i] - cs.p_W[i]).norm());
+    if (!cs.p_des_W.empty()) p_des = cs.p_des_W.front();
+  }
+  for (const auto& t : tips) {
+    const SimTK::Vec3 p = stationLocationInWorld(*plant, s, t, SimTK::Vec3(0));
+    for (int i = 0; i < 3; ++i) row[c++] = p[i];
+  }
+  if (!cartesian_tip.empty())
+    for (int i = 0; i < 3; ++i) row[c++] = p_des[i];
+  if (contacts) {
+    for (const ContactReport& r : contacts->report(s)) {
+      row[c++] = r.penetration_m;
+      row[c++] = r.normal_force_N;
+      fn.push_back(r.normal_force_N);
+    }
+  }
+  metrics->add(s.getTime(), err, qa, tip_err, fn, saturated);
+}
+
+void TrajectoryRun::finish(const SimTK::State&, bool, RunResults& out) {
+  const RunMetrics m = metrics->finish();
+  const auto names = metricNames();
+  const auto values = metricValues(m);
+  for (size_t i = 0; i < names.size(); ++i)
+    out.metrics[names[i]] = std::isfinite(values[i]) ? nlohmann::ordered_json(values[i]) : nlohmann::ordered_json(nullptr);
+  if (controller) {
+    nlohmann::ordered_json sat;
+    for (size_t a = 0; a < actuated.size(); ++a) sat[actuated[a]] = controller->saturationEvents()[a];
+    out.meta["saturation_events"] = sat;
+  }
+}
+
+class TrajectoryKind : public ExperimentKind {
+ public:
+  std::string name() const override { return "trajectory"; }
+  std::vector<std::string> sharedSections() const override {
+    return {"hand", "initial", "controller", "objects", "contacts", "contact_model", "integrator", "duration_s",
+            "sample_interval_s", "output"};
+  }
+  std::shared_ptr<const KindConfig> parseOwn(const ConfigReader& r, const YAML::Node& section, YAML::Node&) const override {
+    if (section) r.fail(section, name(), "kind 'trajectory' has no section of its own");
+    return nullptr;
+  }
+  std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
+  std::string plotCommand(const std::string& dir) const override {
+    return "paper_figures.py --run " + dir + " --out " + dir;
+  }
+};
+
+}  // namespace
+
+const ExperimentKind& trajectoryKind() {
+  static const TrajectoryKind kind;
+  return kind;
+}
+
+}  // namespace handsim

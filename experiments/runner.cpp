@@ -1,0 +1,190 @@
+#include "experiments/runner.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "contact/integrators.h"
+#include "experiments/atomic_file.h"
+#include "experiments/csv_writer.h"
+#include "experiments/experiment.h"
+
+namespace fs = std::filesystem;
+using nlohmann::ordered_json;
+
+namespace handsim {
+
+double RunOutcome::metric(const std::string& name) const {
+  const auto it = metrics.find(name);
+  return it == metrics.end() || !it->is_number() ? NAN : it->get<double>();
+}
+
+std::string partialName(const std::string& file) {
+  const fs::path p(file);
+  return p.stem().string() + ".partial" + p.extension().string();
+}
+
+void validateExperiment(const Config& cfg) { cfg.experiment->build(cfg); }
+
+namespace {
+
+// The moving joints (a mobilizer of their own): the common trajectory.csv columns.
+std::vector<int> movingJoints(const HandModel& model) {
+  std::vector<int> moving;
+  const auto& joints = model.joints();
+  for (size_t j = 0; j < joints.size(); ++j)
+    if (joints[j].type != JointType::Fixed) moving.push_back(static_cast<int>(j));
+  return moving;
+}
+
+// A previous run's files in out_dir must never pass for this run's results.
+void clearOutputs(const fs::path& dir, const ExperimentKind& kind) {
+  fs::create_directories(dir);
+  std::vector<std::string> names{"meta.json", "config.yaml", "trajectory.csv", "trajectory.csv.partial"};
+  for (const auto& f : kind.extraFiles()) names.push_back(f);
+  const size_t n = names.size();
+  for (size_t i = 0; i < n; ++i) names.push_back(partialName(names[i]));
+  for (const auto& f : names) fs::remove(dir / f);
+}
+
+// The last sampled state with finite q, u: meta.json's last_good_state if the run fails.
+struct LastGood {
+  double t = NAN;
+  std::vector<double> q, u;
+  void add(const SimTK::State& s, const HandModel& model, const std::vector<int>& moving) {
+    for (int j : moving) {
+      const int i = model.joints()[j].q_index;
+      if (!std::isfinite(s.getQ()[i]) || !std::isfinite(s.getU()[i])) return;
+    }
+    t = s.getTime();
+    q.clear();
+    u.clear();
+    for (int j : moving) q.push_back(s.getQ()[model.joints()[j].q_index]);
+    for (int j : moving) u.push_back(s.getU()[model.joints()[j].q_index]);
+  }
+  ordered_json json(const HandModel& model, const std::vector<int>& moving) const {
+    ordered_json lg;  // null if no sample was finite
+    if (!std::isfinite(t)) return lg;
+    lg["time_s"] = t;
+    ordered_json qj, uj;
+    for (size_t i = 0; i < moving.size(); ++i) {
+      qj[model.joints()[moving[i]].name] = q[i];
+      uj[model.joints()[moving[i]].name] = u[i];
+    }
+    lg["q_rad"] = qj;
+    lg["u_rad_per_s"] = uj;
+    return lg;
+  }
+};
+
+ordered_json integratorJson(const Config& cfg, const IntegratorStats& st) {
+  ordered_json j;
+  j["name"] = cfg.integrator.name;
+  j["accuracy"] = cfg.integrator.accuracy;
+  j["steps"] = st.steps;
+  j["rhs_evaluations"] = st.rhs_evaluations;
+  j["jacobian_evaluations"] = st.jacobian_evaluations;
+  j["error_test_failures"] = st.error_test_failures;
+  j["convergence_failures"] = st.convergence_failures;
+  j["projections"] = st.projections;
+  j["root_events"] = st.root_events;
+  return j;
+}
+
+SimulationOptions simulationOptions(const Config& cfg, ExperimentRun& run) {
+  SimulationOptions so;
+  so.integrator = cfg.integrator.name;
+  so.accuracy = cfg.integrator.accuracy;
+  so.t_final_s = run.finalTime(cfg);
+  so.sample_dt_s = cfg.sample_interval_s;
+  so.max_steps = cfg.integrator.max_steps;
+  so.min_step_s = cfg.integrator.min_step_s;
+  so.events = run.events();
+  return so;
+}
+
+}  // namespace
+
+RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const RunOptions& options) {
+  const auto wall0 = std::chrono::steady_clock::now();
+  const ExperimentKind& kind = *cfg.experiment;
+  std::unique_ptr<ExperimentRun> run = kind.build(cfg);
+  const HandModel& model = run->model();
+  const std::vector<int> moving = movingJoints(model);
+
+  // time; q, q̇ of every moving joint; then the kind's columns
+  std::vector<std::string> header{"time_s"};
+  for (int j : moving) header.push_back(model.joints()[j].name + "_q_rad");
+  for (int j : moving) header.push_back(model.joints()[j].name + "_qdot_rad_per_s");
+  const size_t common = header.size();
+  for (const auto& c : run->columns()) header.push_back(c);
+
+  const fs::path dir(out_dir);
+  clearOutputs(dir, kind);
+  CsvWriter csv((dir / "trajectory.csv").string(), header);
+  std::vector<double> row(header.size());
+  LastGood last_good;
+  auto onSample = [&](const SimTK::State& s) {
+    last_good.add(s, model, moving);
+    size_t c = 0;
+    row[c++] = s.getTime();
+    for (int j : moving) row[c++] = s.getQ()[model.joints()[j].q_index];
+    for (int j : moving) row[c++] = s.getU()[model.joints()[j].q_index];
+    run->sample(s, row.data() + common);
+    csv.row(row);
+  };
+  SimulationResult sim;
+  try {
+    sim = simulate(model, run->state(), simulationOptions(cfg, *run), onSample);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(cfg.source + ": integrator: " + e.what());
+  }
+
+  RunOutcome out;
+  out.ok = sim.status == RunStatus::Ok;
+  out.status = out.ok ? "ok" : "failed";
+  out.t_end_s = sim.t_end_s;
+  out.reason = sim.reason;
+  const std::string traj = out.ok ? csv.finish() : csv.abandon();
+  model.system().realize(run->state(), SimTK::Stage::Velocity);
+  RunResults res;
+  run->finish(run->state(), out.ok, res);
+  out.metrics = res.metrics;
+  ordered_json files;
+  files["trajectory.csv"] = fs::path(traj).filename().string();
+  for (const auto& [name, content] : res.files) {
+    const std::string written = out.ok ? name : partialName(name);
+    writeFileAtomic((dir / written).string(), content);
+    files[name] = written;
+  }
+  writeFileAtomic((dir / "config.yaml").string(), configToYaml(cfg));
+  out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+
+  ordered_json meta;
+  if (!options.sweep_meta_json.empty()) {
+    const ordered_json sm = ordered_json::parse(options.sweep_meta_json);
+    meta["run_index"] = sm["run_index"];
+    meta["run_id"] = sm["run_id"];
+    meta["sweep"] = sm;
+  }
+  meta["handsim_version"] = HANDSIM_VERSION;
+  meta["git_revision"] = HANDSIM_GIT_REV;
+  meta["kind"] = kind.name();
+  meta["status"] = out.status;
+  meta["t_end_s"] = out.t_end_s;
+  meta["reason"] = out.reason;
+  meta["trajectory"] = fs::path(traj).filename().string();
+  meta["trajectory_complete"] = out.ok;
+  meta["files"] = files;
+  meta["samples"] = csv.rows();
+  if (!out.ok) meta["last_good_state"] = last_good.json(model, moving);
+  meta["integrator"] = integratorJson(cfg, sim.stats);
+  meta["metrics"] = out.metrics;
+  for (const auto& [k, v] : res.meta.items()) meta[k] = v;
+  meta["config"] = ordered_json::parse(configToJson(cfg));
+  meta["wall_time_s"] = out.wall_time_s;
+  writeFileAtomic((dir / "meta.json").string(), meta.dump(2) + "\n");
+  return out;
+}
+
+}  // namespace handsim
