@@ -322,6 +322,7 @@ Config parseConfig(const YAML::Node& root, const std::string& source) {
   YAML::Node own;
   c.own = kind.parseOwn(r, root[kind.name()], own);
   if (own && own.IsMap()) c.record[kind.name()] = own;
+  kind.check(r, root, c);
   if (root["sweep"]) c.sweep = parseSweep(r, root["sweep"]);
   return c;
 }

@@ -47,9 +47,10 @@ class ExperimentRun {
   virtual std::vector<std::string> columns() const = 0;
   /// Fills those columns for one sample (row has columns().size() entries).
   virtual void sample(const SimTK::State& s, double* row) = 0;
-  /// After the run (ok or not): metrics, extra meta entries, extra files.
-  /// `final_state` is the last state reached, realized to Velocity.
-  virtual void finish(const SimTK::State& final_state, bool ok, RunResults& out) = 0;
+  /// After the run (ok or failed): metrics, extra meta entries, extra files.
+  /// `final_state` is the last state reached, realized to Velocity, or nullptr
+  /// when it cannot be evaluated (a run that diverged to NaN).
+  virtual void finish(const SimTK::State* final_state, RunResults& out) = 0;
 };
 
 class ExperimentKind {
@@ -68,6 +69,9 @@ class ExperimentKind {
   /// Kinds without a section return nullptr and refuse a given one.
   virtual std::shared_ptr<const KindConfig> parseOwn(const ConfigReader& r, const YAML::Node& section,
                                                      YAML::Node& record) const = 0;
+  /// Cross-section checks after parsing (before any model is built): throws
+  /// ConfigError "file:line: key: what".
+  virtual void check(const ConfigReader&, const YAML::Node& /*root*/, const Config&) const {}
   /// Names of the kind's output files beyond trajectory.csv and meta.json.
   virtual std::vector<std::string> extraFiles() const { return {}; }
   /// Builds one run, checking every name and value against the model. Throws

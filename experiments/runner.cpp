@@ -146,9 +146,15 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   out.t_end_s = sim.t_end_s;
   out.reason = sim.reason;
   const std::string traj = out.ok ? csv.finish() : csv.abandon();
-  model.system().realize(run->state(), SimTK::Stage::Velocity);
+  // the last state, unless it diverged beyond evaluation
+  const SimTK::State* last = &run->state();
+  try {
+    model.system().realize(run->state(), SimTK::Stage::Velocity);
+  } catch (const std::exception&) {
+    last = nullptr;
+  }
   RunResults res;
-  run->finish(run->state(), out.ok, res);
+  run->finish(last, res);
   out.metrics = res.metrics;
   ordered_json files;
   files["trajectory.csv"] = fs::path(traj).filename().string();

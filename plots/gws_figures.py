@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Grasp wrench space figures from a `handsim grasp` output folder.
+"""Grasp wrench space figures from a kind-grasp run folder (`handsim run`).
 
   gws_figures.py GRASP_DIR [--out DIR]
 

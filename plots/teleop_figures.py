@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Human vs BarrettHand fingertip figures from a `handsim teleop` output folder.
+"""Human vs BarrettHand fingertip figures from a kind-teleop run folder (`handsim run`).
 
   teleop_figures.py TELEOP_DIR [--out DIR]
 
@@ -10,7 +10,7 @@ teleop_paths.png   per finger (F1 <- index, F2 <- ring, F3 <- thumb), in the fin
 teleop_joints.png  commanded vs reached proximal joint angles and the spread (deg) vs
                    time, with flagged frames marked; below, the mapped feedback force (N).
 
-Reads teleop.csv (or teleop.partial.csv for a failed run) and meta.json.
+Reads trajectory.csv (or trajectory.partial.csv for a failed run) of a kind-teleop run and meta.json.
 Deterministic output: Agg backend, fixed size and dpi, no dates in the metadata.
 Exit code 2 with a message naming the file for missing or malformed input.
 """
@@ -80,13 +80,13 @@ def main():
     ap.add_argument("--out", default=None)
     a = ap.parse_args()
     out = a.out or a.dir
-    path = os.path.join(a.dir, "teleop.csv")
+    path = os.path.join(a.dir, "trajectory.csv")
     partial = False
     if not os.path.exists(path):
-        path = os.path.join(a.dir, "teleop.partial.csv")
+        path = os.path.join(a.dir, "trajectory.partial.csv")
         partial = True
     if not os.path.exists(path):
-        die("no teleop.csv or teleop.partial.csv in %s" % a.dir)
+        die("no trajectory.csv or trajectory.partial.csv in %s" % a.dir)
     d = read_csv(path)
     need(d, path, "time_s", "spread_cmd_rad", "spread_rad")
     for f, _ in FINGERS:

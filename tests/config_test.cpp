@@ -42,9 +42,9 @@ TEST(Config, DefaultsAndUnits) {
   const Config cfg = loadConfig(c.path);
   EXPECT_NE(cfg.hand.urdf.find("model/hands/planar_finger.urdf"), std::string::npos);
   EXPECT_TRUE(cfg.hand.coupled);
-  EXPECT_DOUBLE_EQ(cfg.initial_q_rad.at("j1"), M_PI / 2);
+  EXPECT_DOUBLE_EQ(cfg.initial.q_rad.at("j1"), M_PI / 2);
   EXPECT_DOUBLE_EQ(cfg.controller.targets_rad.at("j2"), M_PI / 4);
-  EXPECT_DOUBLE_EQ((*cfg.controller.target_xyz_m)[2], 0.030);
+  EXPECT_DOUBLE_EQ(cfg.controller.target->xyz_m[2], 0.030);
   EXPECT_EQ(cfg.integrator.name, "cvode");
   EXPECT_DOUBLE_EQ(cfg.hand.gravity_m_per_s2[2], -9.80665);
   EXPECT_FALSE(cfg.sweep.present);
@@ -188,4 +188,50 @@ TEST(Config, BadMeshObjectNamesTheKeyAndLine) {
   EXPECT_NE(scale.find("objects.0.mesh_scale_to_m: must be > 0"), std::string::npos) << scale;
   const std::string typo = errorOf(kHand + "objects:\n  - name: b\n    shape: mesh\n    mesh_flie: x.obj\ncontacts:\n  - link: tip\n");
   EXPECT_NE(typo.find("did you mean 'mesh_file'"), std::string::npos) << typo;
+}
+
+// Issue 14 review: jacobian_transpose had no gains of its own (it took N/m from
+// the joint kp in 1/s²), and task-space kinds silently used the first joint's gain.
+TEST(Config, TaskSpaceKindsTakeTheirOwnPerAxisGainsAndRefuseJointGains) {
+  const std::string tip = "  target_mm: {link: tip, xyz: [60, 0, 40]}\n";
+  const std::string jt = errorOf(kHand + "controller:\n  kind: jacobian_transpose\n  kp: 400\n  kd: 40\n" + tip);
+  EXPECT_NE(jt.find("controller.kp: joint gains"), std::string::npos) << jt;
+  EXPECT_NE(jt.find("stiffness_N_per_m / damping_N_s_per_m"), std::string::npos) << jt;
+  const std::string ts = errorOf(kHand + "controller:\n  kind: task_space\n  kp: {j1: 400, j2: 100}\n  kd: 40\n" + tip);
+  EXPECT_NE(ts.find("task_kp_per_s2 / task_kd_per_s"), std::string::npos) << ts;
+  const std::string wrong = errorOf(kHand + "controller:\n  kind: joint_ct\n  stiffness_N_per_m: 100\n");
+  EXPECT_NE(wrong.find("controller.stiffness_N_per_m: only for kind 'jacobian_transpose'"), std::string::npos) << wrong;
+  TempConfig c(kHand + "controller:\n  kind: jacobian_transpose\n  stiffness_N_per_m: [300, 500]\n  damping_N_s_per_m: 5\n" + tip);
+  const Config cfg = loadConfig(c.path);
+  EXPECT_EQ(cfg.controller.stiffness_N_per_m, (std::vector<double>{300, 500}));
+  EXPECT_EQ(cfg.controller.damping_N_s_per_m, (std::vector<double>{5}));
+}
+
+// One default contact law for every kind: linear_clamped (a spring-damper that
+// never pulls; the paper's configs say `law: linear` to reproduce eq. 11 as printed).
+TEST(Config, DefaultContactLawIsClampedAndRecorded) {
+  TempConfig c(kHand);
+  const Config cfg = loadConfig(c.path);
+  EXPECT_EQ(cfg.contact_model.law, "linear_clamped");
+  EXPECT_NE(configToJson(cfg).find("\"law\": \"linear_clamped\""), std::string::npos);
+}
+
+// Declare once: the record is itself a valid config and parses to the same values, bit for bit.
+TEST(Config, ResolvedRecordReparsesToTheSameConfig) {
+  TempConfig c(kHand + "initial:\n  q_deg: {j1: 33.3}\ncontroller:\n  omega_n_rad_per_s: 17.1\n  targets_deg: {j1: 12.7}\n"
+               "objects:\n  - {name: w, position_mm: [61.7, 0, 0], normal: [-1, 0, 0]}\ncontacts:\n  - {link: tip}\n");
+  const Config a = loadConfig(c.path);
+  const Config b = parseConfig(YAML::Load(configToYaml(a)), c.path);
+  EXPECT_EQ(configToYaml(a), configToYaml(b));
+  EXPECT_EQ(a.initial.q_rad.at("j1"), b.initial.q_rad.at("j1"));
+  EXPECT_EQ(a.controller.targets_rad.at("j1"), b.controller.targets_rad.at("j1"));
+  EXPECT_EQ(a.objects[0].position_m[0], b.objects[0].position_m[0]);
+  EXPECT_EQ(b.contacts[0].name, "tip");
+}
+
+TEST(Config, UnknownKindListsTheKinds) {
+  const std::string msg = errorOf("kind: grip\n" + kHand);
+  EXPECT_NE(msg.find("kind: 'grip' is not one of: trajectory, grasp, teleop, tendon"), std::string::npos) << msg;
+  const std::string own = errorOf(kHand + "grasp:\n  cone_edges: 8\n");
+  EXPECT_NE(own.find("grasp: not used by kind 'trajectory'"), std::string::npos) << own;
 }

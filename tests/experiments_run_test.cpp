@@ -9,7 +9,7 @@
 
 #include "experiments/config.h"
 #include "experiments/csv_writer.h"
-#include "experiments/run.h"
+#include "experiments/runner.h"
 #include "tests/experiments_test_util.h"
 
 using namespace handsim;
@@ -71,7 +71,7 @@ TEST(ExperimentsRun, PaperCartesianConfigLogsDesiredTip) {
   const auto h = headerOf(out + "/trajectory.csv");
   for (const char* c : {"finger_tip_x_m", "finger_tipdes_x_m", "finger_tipdes_z_m", "j1_qdes_rad"})
     EXPECT_TRUE(has(h, c)) << c;
-  EXPECT_TRUE(std::isfinite(oc.metrics.rms_tip_error_m));
+  EXPECT_TRUE(std::isfinite(oc.metric("rms_tip_error_m")));
 }
 
 TEST(ExperimentsRun, PaperContactConfigHitsTheWall) {
@@ -88,8 +88,8 @@ TEST(ExperimentsRun, PaperContactConfigHitsTheWall) {
     EXPECT_EQ(c.substr(c.size() - 5), "_fn_N") << c;
   }
   // the paper's order of magnitude (~175 N), set by the documented impact parameters
-  EXPECT_GT(oc.metrics.peak_fn_N, 100.0);
-  EXPECT_LT(oc.metrics.peak_fn_N, 300.0);
+  EXPECT_GT(oc.metric("peak_fn_N"), 100.0);
+  EXPECT_LT(oc.metric("peak_fn_N"), 300.0);
   const auto meta = nlohmann::json::parse(test::slurp(out + "/meta.json"));
   EXPECT_GE(meta["integrator"]["root_events"].get<long>(), 1);
 }
@@ -261,8 +261,8 @@ TEST(ExperimentsRun, WallBoxAndMeshBlockGiveTheSameImpact) {
     return oc;
   };
   const RunOutcome wall = run("half_space"), box = run("box"), mesh = run("mesh");
-  EXPECT_GT(wall.metrics.peak_fn_N, 100.0);
-  EXPECT_NEAR(box.metrics.peak_fn_N, wall.metrics.peak_fn_N, kSameImpactRelTol * wall.metrics.peak_fn_N);
-  EXPECT_NEAR(mesh.metrics.peak_fn_N, box.metrics.peak_fn_N, kSameImpactRelTol * box.metrics.peak_fn_N);
-  EXPECT_NEAR(mesh.metrics.t_peak_s, box.metrics.t_peak_s, 1e-9);
+  EXPECT_GT(wall.metric("peak_fn_N"), 100.0);
+  EXPECT_NEAR(box.metric("peak_fn_N"), wall.metric("peak_fn_N"), kSameImpactRelTol * wall.metric("peak_fn_N"));
+  EXPECT_NEAR(mesh.metric("peak_fn_N"), box.metric("peak_fn_N"), kSameImpactRelTol * box.metric("peak_fn_N"));
+  EXPECT_NEAR(mesh.metric("t_peak_s"), box.metric("t_peak_s"), 1e-9);
 }

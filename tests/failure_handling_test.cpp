@@ -15,7 +15,7 @@
 #include <sstream>
 
 #include "experiments/config.h"
-#include "experiments/run.h"
+#include "experiments/runner.h"
 #include "experiments/sweep_driver.h"
 #include "tests/experiments_test_util.h"
 

@@ -1,6 +1,16 @@
-# handsim experiment config: every key, with its default. Degrees and millimetres here;
-# SI inside. Unknown keys are errors (with the nearest valid key suggested); relative
-# paths are resolved against this file's folder.
+# handsim experiment config: every shared key, with its default. Degrees and millimetres
+# here; SI inside. Unknown keys are errors (with the nearest valid key suggested); a
+# section the kind does not use is an error naming the kind; relative paths are resolved
+# against this file's folder. A run writes DIR/config.yaml: this file with every default
+# filled in and absolute paths (`handsim run DIR/config.yaml` reproduces the run).
+# The kinds' own sections: barrett_grasp_cylinder.yaml (grasp:), teleop_example.yaml
+# (teleop:), jamia_envelope_grasp.yaml (tendon:).
+kind: trajectory               # trajectory | grasp | teleop | tendon
+                               # trajectory uses hand, initial, controller, objects, contacts
+                               # grasp: hand, initial (pregrasp), objects (one), contact_points, grasp
+                               # teleop: hand, controller (joint_ct), objects (<= 1), contact_points, teleop
+                               # tendon: hand, tendon; all: contact_model, integrator, duration_s,
+                               # sample_interval_s, output
 hand:
   urdf: ../../model/hands/planar_finger.urdf   # required
   coupled: true                # enforce <mimic> couplings (false: every joint its own DOF)
@@ -16,8 +26,13 @@ controller:
   kind: joint_ct               # joint_ct | ik_cartesian | task_space | jacobian_transpose | none
   omega_n_rad_per_s: 20        # Kp = wn², Kd = 2 zeta wn on every DOF ...
   zeta: 1.0
-  # kp: 400                    # ... or kp / kd: one number, or {joint: value}
+  # kp: 400                    # ... or kp / kd (1/s², 1/s): one number, or {joint: value}
   # kd: 40
+  # task_kp_per_s2: [400, 900] # task_space: per task axis (one number: all axes), with task_kd_per_s,
+  # task_kd_per_s: [40, 60]    #   or omega_n_rad_per_s + zeta on every axis
+  # null_space_damping_Nms: 0  # task_space: damping of the motions the task leaves free
+  # stiffness_N_per_m: [300, 300]   # jacobian_transpose: K_x per task axis (N/m) ...
+  # damping_N_s_per_m: 5       # ... and B_x (N s/m); joint_damping_Nms: c (N m s/rad)
   reference: exponential       # exponential (seed 002 eq. 17) | step | quintic
   time_constant_s: 0.1         # exponential T
   move_time_s: 1.0             # quintic duration
@@ -45,13 +60,19 @@ objects:                       # rigid objects (optional)
     damping_N_s_per_m: 0       # Be
     mu: 0                      # Coulomb friction
     material: metal
-contacts:                      # contact points on the hand (required with objects)
-  - name: tip
+contacts:                      # contact points on the hand (trajectory; required with objects)
+  - name: tip                  # default: the link's name
     link: tip
     point_mm: [0, 0, 0]        # in the link frame
     radius_mm: 0               # 0: a point; > 0: a sphere
+# contact_points:              # grasp, teleop: spheres sampled on the links' URDF collision shapes
+#   links: []                  # empty: every link with collision geometry
+#   spacing_mm: 15
+#   sphere_radius_mm: 1
+#   faces: ["+z"]              # box faces that carry spheres
 contact_model:
-  law: linear                  # linear (eq. 11) | linear_clamped (never pulls) | hunt_crossley
+  law: linear                  # default linear_clamped (never pulls) for every kind;
+                               # linear = eq. 11 as printed (pulls while separating) | hunt_crossley
   hc_exponent: 1.5
   hc_c_s_per_m: 0
   friction: true
@@ -59,6 +80,8 @@ contact_model:
 integrator:
   name: cvode                  # cvode (SUNDIALS BDF) | cpodes (Simbody BDF) | rk-merson
   accuracy: 1.0e-6
+  max_steps: 20000000          # internal steps before the run fails
+  min_step_s: 1.0e-14          # a step below this is a step-size collapse: the run fails
 duration_s: 1.0
 sample_interval_s: 0.001
 output:

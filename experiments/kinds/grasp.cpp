@@ -85,7 +85,7 @@ struct GraspRun : ExperimentRun {
   EventFunctions events() const override;
   std::vector<std::string> columns() const override;
   void sample(const SimTK::State& s, double* row) override;
-  void finish(const SimTK::State& final_state, bool ok, RunResults& out) override;
+  void finish(const SimTK::State* final_state, RunResults& out) override;
   std::vector<GraspContact> activeContacts(const SimTK::State& s, std::vector<int>* which = nullptr) const;
 };
 
@@ -329,7 +329,11 @@ ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsRe
   return qj;
 }
 
-void GraspRun::finish(const SimTK::State& s, bool, RunResults& out) {
+void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
+  out.files.emplace_back("grasp.csv", quality.text());
+  out.files.emplace_back("contacts.csv", contact_rows.text());
+  if (!final_state) return;  // diverged: no final grasp to evaluate
+  const SimTK::State& s = *final_state;
   const GraspWrenchSpace gws = computeL1Gws(activeContacts(s), p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
   const GwsResult& q = gws.quality;
   const ordered_json qj = qualityJson(*this, s, q);
@@ -345,8 +349,6 @@ void GraspRun::finish(const SimTK::State& s, bool, RunResults& out) {
                  {"min_facet_margin", numberOrNull(q.min_facet_margin)}, {"num_contacts", qj["contacts"].size()},
                  {"links_in_contact", links.size()}, {"breakaways", breakaways}, {"first_breakaway_s", numberOrNull(first)}};
   out.meta["contact_points"] = contacts->numPoints();
-  out.files.emplace_back("grasp.csv", quality.text());
-  out.files.emplace_back("contacts.csv", contact_rows.text());
   out.files.emplace_back("quality.json", qj.dump(2) + "\n");
   out.files.emplace_back("gws_force.json",
                          polytopeJson(forceSpaceSlice(gws), "force space at zero torque (f per unit normal force)").dump() + "\n");

@@ -15,26 +15,11 @@
 // via_points, max_tip_error_at_via_points_m, rms_tip_error_at_via_points_m,
 // max_joint_error_rad, max_feedback_force_N.
 #pragma once
-#include <string>
-#include <vector>
-
-#include "model/telemanipulation.h"
+#include "experiments/human_recording.h"
 
 namespace handsim {
 
 class ExperimentKind;
 const ExperimentKind& teleopKind();
-
-/// One frame of a recording.
-struct HumanRecordingFrame {
-  double time_s = 0;
-  HumanHandFrame frame;
-};
-
-/// Reads a recording CSV: '#' comment lines, a header "time_s," + humanFrameColumns(),
-/// then rows in degrees with strictly increasing time. Throws ConfigError naming
-/// path:line and the column on a missing column, a non-number or a time that
-/// does not increase.
-std::vector<HumanRecordingFrame> loadHumanRecording(const std::string& path);
 
 }  // namespace handsim

@@ -109,7 +109,7 @@ struct TendonRun : ExperimentRun {
   EventFunctions events() const override { return contacts->eventFunctions(); }
   std::vector<std::string> columns() const override;
   void sample(const SimTK::State& s, double* row) override;
-  void finish(const SimTK::State& final_state, bool ok, RunResults& out) override;
+  void finish(const SimTK::State* final_state, RunResults& out) override;
   std::vector<std::vector<PhalanxContact>> phalanxContacts(const SimTK::State& s) const;
   SimTK::Transform X_WL(const SimTK::State& s, const std::string& link) const {
     const LinkInfo& li = plant->link(link);
@@ -310,7 +310,9 @@ ordered_json qualityJson(const GwsResult& g) {
           {"affine_rank", g.affine_rank}, {"degenerate_reason", g.degenerate_reason}};
 }
 
-void TendonRun::finish(const SimTK::State& s, bool, RunResults& out) {
+void TendonRun::finish(const SimTK::State* final_state, RunResults& out) {
+  if (!final_state) return;  // diverged: no final statics to evaluate
+  const SimTK::State& s = *final_state;
   const auto ph = phalanxContacts(s);
   ordered_json fingers = ordered_json::array();
   double residual = 0, speed = 0;

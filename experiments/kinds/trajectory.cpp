@@ -86,7 +86,7 @@ struct TrajectoryRun : ExperimentRun {
   EventFunctions events() const override { return contacts ? contacts->eventFunctions() : EventFunctions{}; }
   std::vector<std::string> columns() const override;
   void sample(const SimTK::State& s, double* row) override;
-  void finish(const SimTK::State& final_state, bool ok, RunResults& out) override;
+  void finish(const SimTK::State* final_state, RunResults& out) override;
 };
 
 HandController* addCartesianController(const Config& cfg, TrajectoryRun& run, const JointGains& gains,
@@ -181,11 +181,7 @@ void addController(const Config& cfg, TrajectoryRun& run) {
 }
 
 void addContacts(const Config& cfg, TrajectoryRun& run) {
-  if (cfg.objects.empty()) {
-    if (!cfg.contacts.empty()) configFail(cfg, "contacts", "contact points given but no objects");
-    return;
-  }
-  if (cfg.contacts.empty()) configFail(cfg, "contacts", "objects given but no contact points on the hand");
+  if (cfg.objects.empty()) return;  // check(): objects and contacts come together
   std::vector<ContactObjectSpec> objs;
   for (const auto& o : cfg.objects) objs.push_back(toContactObjectSpec(o));
   std::vector<ContactPointSpec> pts;
@@ -300,7 +296,7 @@ void TrajectoryRun::sample(const SimTK::State& s, double* row) {
   metrics->add(s.getTime(), err, qa, tip_err, fn, saturated);
 }
 
-void TrajectoryRun::finish(const SimTK::State&, bool, RunResults& out) {
+void TrajectoryRun::finish(const SimTK::State*, RunResults& out) {
   const RunMetrics m = metrics->finish();
   const auto names = metricNames();
   const auto values = metricValues(m);
@@ -323,6 +319,11 @@ class TrajectoryKind : public ExperimentKind {
   std::shared_ptr<const KindConfig> parseOwn(const ConfigReader& r, const YAML::Node& section, YAML::Node&) const override {
     if (section) r.fail(section, name(), "kind 'trajectory' has no section of its own");
     return nullptr;
+  }
+  void check(const ConfigReader& r, const YAML::Node& root, const Config& cfg) const override {
+    if (!cfg.objects.empty() && cfg.contacts.empty())
+      r.fail(root["objects"], "contacts", "objects given but no contact points on the hand");
+    if (cfg.objects.empty() && !cfg.contacts.empty()) r.fail(root["contacts"], "contacts", "contact points given but no objects");
   }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
   std::string plotCommand(const std::string& dir) const override {
