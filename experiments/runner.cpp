@@ -103,6 +103,36 @@ SimulationOptions simulationOptions(const Config& cfg, ExperimentRun& run) {
   return so;
 }
 
+// meta.json: what ran, how it ended, what it wrote, the integrator's work, the metrics, the resolved config.
+ordered_json metaJson(const Config& cfg, const RunOptions& options, const RunOutcome& out, const std::string& traj,
+                      const ordered_json& files, size_t samples, const ordered_json& last_good,
+                      const SimulationResult& sim, const RunResults& res) {
+  ordered_json meta;
+  if (!options.sweep_meta_json.empty()) {
+    const ordered_json sm = ordered_json::parse(options.sweep_meta_json);
+    meta["run_index"] = sm["run_index"];
+    meta["run_id"] = sm["run_id"];
+    meta["sweep"] = sm;
+  }
+  meta["handsim_version"] = HANDSIM_VERSION;
+  meta["git_revision"] = HANDSIM_GIT_REV;
+  meta["kind"] = cfg.kind;
+  meta["status"] = out.status;
+  meta["t_end_s"] = out.t_end_s;
+  meta["reason"] = out.reason;
+  meta["trajectory"] = fs::path(traj).filename().string();
+  meta["trajectory_complete"] = out.ok;
+  meta["files"] = files;
+  meta["samples"] = samples;
+  if (!out.ok) meta["last_good_state"] = last_good;
+  meta["integrator"] = integratorJson(cfg, sim.stats);
+  meta["metrics"] = out.metrics;
+  for (const auto& [k, v] : res.meta.items()) meta[k] = v;
+  meta["config"] = ordered_json::parse(configToJson(cfg));
+  meta["wall_time_s"] = out.wall_time_s;
+  return meta;
+}
+
 }  // namespace
 
 RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const RunOptions& options) {
@@ -166,29 +196,8 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   writeFileAtomic((dir / "config.yaml").string(), configToYaml(cfg));
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
-  ordered_json meta;
-  if (!options.sweep_meta_json.empty()) {
-    const ordered_json sm = ordered_json::parse(options.sweep_meta_json);
-    meta["run_index"] = sm["run_index"];
-    meta["run_id"] = sm["run_id"];
-    meta["sweep"] = sm;
-  }
-  meta["handsim_version"] = HANDSIM_VERSION;
-  meta["git_revision"] = HANDSIM_GIT_REV;
-  meta["kind"] = kind.name();
-  meta["status"] = out.status;
-  meta["t_end_s"] = out.t_end_s;
-  meta["reason"] = out.reason;
-  meta["trajectory"] = fs::path(traj).filename().string();
-  meta["trajectory_complete"] = out.ok;
-  meta["files"] = files;
-  meta["samples"] = csv.rows();
-  if (!out.ok) meta["last_good_state"] = last_good.json(model, moving);
-  meta["integrator"] = integratorJson(cfg, sim.stats);
-  meta["metrics"] = out.metrics;
-  for (const auto& [k, v] : res.meta.items()) meta[k] = v;
-  meta["config"] = ordered_json::parse(configToJson(cfg));
-  meta["wall_time_s"] = out.wall_time_s;
+  const ordered_json meta =
+      metaJson(cfg, options, out, traj, files, csv.rows(), out.ok ? ordered_json() : last_good.json(model, moving), sim, res);
   writeFileAtomic((dir / "meta.json").string(), meta.dump(2) + "\n");
   return out;
 }

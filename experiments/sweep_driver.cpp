@@ -205,33 +205,29 @@ size_t prepareSweepDir(const std::string& config_path, const SweepOptions& opt) 
   return p.runs.size();
 }
 
-SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
-  const PreparedSweep prepared = prepareSweep(config_path, opt);
-  const std::vector<SweepRun>& runs = prepared.runs;
-  const std::vector<Config>& configs = prepared.configs;
-  const ordered_json& sweep = prepared.sweep;
-  initSweepDir(prepared, opt.out_dir);
-  const fs::path out(opt.out_dir);
-  std::error_code ec;
+namespace {
 
-  SweepReport rep;
-  rep.total = runs.size();
+// The runs of this shard still to do (finished ones are skipped with --resume).
+std::vector<size_t> runsToDo(const std::vector<SweepRun>& runs, const SweepOptions& opt, const fs::path& out,
+                             SweepReport& rep) {
   std::vector<size_t> todo;
   for (size_t i = 0; i < runs.size(); ++i) {
     if (opt.shard && !opt.shard->contains(runs[i])) continue;
     ++rep.selected;
-    const fs::path dir = out / "runs" / runs[i].id;
-    if (opt.resume && !readMeta(dir).is_null()) {
+    if (opt.resume && !readMeta(out / "runs" / runs[i].id).is_null()) {
       ++rep.skipped;
       continue;
     }
     todo.push_back(i);
   }
-  // Leftovers of killed runs (runs/<id>.tmp.<host>.<pid>/, ours and others') are
-  // never mistaken for results; those of dead processes of this host are removed.
-  const std::string my_tag = hostPidTag();
+  return todo;
+}
+
+// Leftovers of killed runs (runs/<id>.tmp.<host>.<pid>/, ours and others') are
+// never mistaken for results; those of dead processes of this host are removed.
+void removeDeadTempDirs(const fs::path& out, const std::string& my_tag) {
   const std::string my_host = my_tag.substr(0, my_tag.rfind('.'));
-  const std::string my_tmp_suffix = ".tmp." + my_tag;
+  std::error_code ec;
   for (const auto& e : fs::directory_iterator(out / "runs")) {
     const std::string name = e.path().filename().string();
     const size_t pos = name.find(".tmp.");
@@ -239,60 +235,81 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
     if (tagMayBeAlive(name.substr(pos + 5), my_host)) continue;  // maybe a live concurrent shard
     fs::remove_all(e.path(), ec);
   }
+}
+
+ordered_json sweepMeta(const SweepRun& r) {
+  ordered_json sm;
+  sm["run_index"] = r.index;
+  sm["run_id"] = r.id;
+  ordered_json values = ordered_json::array(), paths = ordered_json::array();
+  for (const auto& kv : r.params) values.push_back(kv.second);
+  for (const auto& kv : r.params) paths.push_back(kv.first);
+  sm["values"] = values;
+  sm["parameters"] = paths;
+  return sm;
+}
+
+// One run of the sweep, built in runs/<id><tmp_suffix>/ and renamed to runs/<id>/
+// when complete. Returns false if it failed (or could not be completed).
+bool runOne(const SweepRun& r, const Config& cfg, const fs::path& out, const std::string& tmp_suffix) {
+  const fs::path final_dir = out / "runs" / r.id;
+  const fs::path tmp_dir = out / "runs" / (r.id + tmp_suffix);
+  fs::remove_all(tmp_dir);
+  fs::create_directories(tmp_dir);
+  const ordered_json sm = sweepMeta(r);
+  RunOptions ro;
+  ro.sweep_meta_json = sm.dump();
+  bool ok = false;
+  try {
+    ok = runExperiment(cfg, tmp_dir.string(), ro).ok;
+  } catch (const std::exception& e) {
+    // a run that cannot even start is a failed run, listed with its reason
+    ordered_json meta;
+    meta["run_index"] = r.index;
+    meta["run_id"] = r.id;
+    meta["sweep"] = sm;
+    meta["status"] = "failed";
+    meta["t_end_s"] = 0.0;
+    meta["reason"] = e.what();
+    meta["metrics"] = ordered_json::object();
+    writeFileAtomic((tmp_dir / "meta.json").string(), meta.dump(2) + "\n");
+  }
+  fs::remove_all(final_dir);
+  std::error_code rename_ec;
+  fs::rename(tmp_dir, final_dir, rename_ec);
+  if (rename_ec) {
+    // another process (a requeued copy of this task) finished the same run
+    // first: its result is identical (deterministic runs), so keep it
+    fs::remove_all(tmp_dir, rename_ec);
+    if (readMeta(final_dir).is_null()) {
+      std::fprintf(stderr, "sweep: %s: cannot complete run (%s)\n", final_dir.c_str(), rename_ec.message().c_str());
+      return false;
+    }
+  }
+  return ok;
+}
+
+}  // namespace
+
+SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
+  const PreparedSweep prepared = prepareSweep(config_path, opt);
+  const std::vector<SweepRun>& runs = prepared.runs;
+  initSweepDir(prepared, opt.out_dir);
+  const fs::path out(opt.out_dir);
+  SweepReport rep;
+  rep.total = runs.size();
+  const std::vector<size_t> todo = runsToDo(runs, opt, out, rep);
+  const std::string my_tag = hostPidTag();
+  removeDeadTempDirs(out, my_tag);
 
   int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(todo.size(), 1))));
-  std::atomic<size_t> next{0}, done{0};
-  std::atomic<size_t> failed{0};
+  std::atomic<size_t> next{0}, done{0}, failed{0};
   const long exit_after = exitAfterRuns();
   Progress progress(todo.size());
   auto worker = [&]() {
     for (size_t k; (k = next++) < todo.size();) {
-      const SweepRun& r = runs[todo[k]];
-      const fs::path final_dir = out / "runs" / r.id;
-      const fs::path tmp_dir = out / "runs" / (r.id + my_tmp_suffix);
-      fs::remove_all(tmp_dir);
-      fs::create_directories(tmp_dir);
-      ordered_json sm;
-      sm["run_index"] = r.index;
-      sm["run_id"] = r.id;
-      ordered_json values = ordered_json::array();
-      for (const auto& kv : r.params) values.push_back(kv.second);
-      sm["values"] = values;
-      ordered_json paths = ordered_json::array();
-      for (const auto& kv : r.params) paths.push_back(kv.first);
-      sm["parameters"] = paths;
-      RunOptions ro;
-      ro.sweep_meta_json = sm.dump();
-      RunOutcome oc;
-      try {
-        oc = runExperiment(configs[todo[k]], tmp_dir.string(), ro);
-      } catch (const std::exception& e) {
-        // a run that cannot even start is a failed run, listed with its reason
-        ordered_json meta;
-        meta["run_index"] = r.index;
-        meta["run_id"] = r.id;
-        meta["sweep"] = sm;
-        meta["status"] = "failed";
-        meta["t_end_s"] = 0.0;
-        meta["reason"] = e.what();
-        meta["metrics"] = ordered_json::object();
-        writeFileAtomic((tmp_dir / "meta.json").string(), meta.dump(2) + "\n");
-        oc.ok = false;
-      }
-      if (!oc.ok) ++failed;
-      fs::remove_all(final_dir);
-      std::error_code rename_ec;
-      fs::rename(tmp_dir, final_dir, rename_ec);
-      if (rename_ec) {
-        // another process (a requeued copy of this task) finished the same run
-        // first: its result is identical (deterministic runs), so keep it
-        if (readMeta(final_dir).is_null()) {
-          std::fprintf(stderr, "sweep: %s: cannot complete run (%s)\n", final_dir.c_str(), rename_ec.message().c_str());
-          ++failed;
-        }
-        fs::remove_all(tmp_dir, rename_ec);
-      }
+      if (!runOne(runs[todo[k]], prepared.configs[todo[k]], out, ".tmp." + my_tag)) ++failed;
       const size_t d = ++done;
       if (exit_after >= 0 && static_cast<long>(d) >= exit_after) std::_Exit(75);
       progress.tick(d);
@@ -309,7 +326,7 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
     ordered_json m = readMeta(out / "runs" / r.id);
     if (!m.is_null()) metas[r.index] = m;
   }
-  writeSummary(sweep, metas, out);
+  writeSummary(prepared.sweep, metas, out);
   return rep;
 }
 
