@@ -150,6 +150,9 @@ class AutoGraspController : public SimTK::Force::Custom::Implementation {
   std::vector<int> clutch_of_motor_;   ///< -1 or index into clutches_
   std::vector<Clutch> clutches_;
   std::vector<std::vector<int>> path_;
+  // Topology information, not per-run data: the index of the Mode discrete
+  // variable, set by realizeTopology (as Simbody's own subsystems store the
+  // indices they allocate there); the Mode itself lives in each State.
   mutable SimTK::DiscreteVariableIndex mode_index_;
 };
 

@@ -18,7 +18,8 @@
 namespace handsim {
 
 /// Inverse dynamics on the actuated coordinates, with preallocated scratch
-/// (no allocation per call).
+/// (no allocation per call). A workspace is per-run data (controllers keep
+/// one in each State's cache); it is copyable and assignable.
 class InverseDynamicsWorkspace {
  public:
   /// `model` supplies M, C and gravity; `map` the coupling S. Both must outlive this.
@@ -31,11 +32,11 @@ class InverseDynamicsWorkspace {
   void biasTorque(const SimTK::State& state, SimTK::Vector& b_a);
   /// M_a = Sᵀ M S (na x na), the mass matrix of the actuated coordinates.
   void reducedMassMatrix(const SimTK::State& state, SimTK::Matrix& M_a);
-  const ActuationMap& actuation() const { return map_; }
+  const ActuationMap& actuation() const { return *map_; }
 
  private:
-  const HandModel& model_;
-  const ActuationMap& map_;
+  const HandModel* model_;
+  const ActuationMap* map_;
   SimTK::Vector udot_, zero_f_, residual_;
   SimTK::Matrix M_;
 };
@@ -49,17 +50,29 @@ class JointComputedTorque : public HandController {
   JointComputedTorque(const HandModel& plant, std::shared_ptr<const JointReference> reference, const JointGains& gains,
                       const ControllerOptions& options = {});
   const JointGains& gains() const { return gains_; }
+  /// Allocates this law's Scratch in each State (after HandController's entry).
+  void realizeTopology(SimTK::State& state) const override;
+
+  /// Per-run buffers of the law (a cache entry of each plant State).
+  struct Scratch {
+    InverseDynamicsWorkspace ws;
+    SimTK::Vector v;  ///< v_a (na)
+  };
 
  protected:
   void computeCommand(const SimTK::State& plant_state, ControlSample& out) const override;
   /// The reference the law tracks (IK-based Cartesian control substitutes its own).
   const JointReference& reference() const { return *reference_; }
+  /// q_d, q̇_d, q̈_d at t_s; `plant_state` is the State being evaluated (a
+  /// reference with per-run scratch keeps it there). Default: reference().evaluate.
+  virtual void evaluateReference(const SimTK::State& plant_state, double t_s, SimTK::Vector& q, SimTK::Vector& qdot,
+                                 SimTK::Vector& qddot) const;
 
  private:
   std::shared_ptr<const JointReference> reference_;
   JointGains gains_;
-  mutable InverseDynamicsWorkspace ws_;
-  mutable SimTK::Vector v_;
+  // Topology information (set in realizeTopology), not per-run data.
+  mutable SimTK::CacheEntryIndex scratch_index_;
 };
 
 /// Builds a JointComputedTorque, adds it to plant.forces() (before

@@ -57,8 +57,8 @@ ControllerModel::ControllerModel(const HandModel& plant, const ModelMismatch& mi
   opt.joint_damping = false;
   copy_ = std::make_unique<HandModel>(perturbDescription(plant.description(), mismatch), opt);
   copy_->finalize();
-  state_ = copy_->makeState();
-  scratch_ = state_;
+  nq_ = copy_->system().getDefaultState().getNQ();
+  nu_ = copy_->system().getDefaultState().getNU();
   // Coupling structure from the plant's joints (valid before its finalize),
   // u indices from the copy (same mobilizers in the same order).
   const auto& pj = plant.joints();
@@ -66,9 +66,9 @@ ControllerModel::ControllerModel(const HandModel& plant, const ModelMismatch& mi
   if (pj.size() != cj.size())
     throw std::invalid_argument("ControllerModel: controller model of " + plant.description().source +
                                 " has a different number of joints");
-  map_.act_of_u.assign(state_.getNU(), -1);
-  map_.mult_of_u.assign(state_.getNU(), 0.0);
-  map_.offset_of_u.assign(state_.getNU(), 0.0);
+  map_.act_of_u.assign(nu_, -1);
+  map_.mult_of_u.assign(nu_, 0.0);
+  map_.offset_of_u.assign(nu_, 0.0);
   for (int ji : plant.actuatedJoints()) {
     map_.names.push_back(pj[ji].name);
     map_.u_of_act.push_back(cj[ji].q_index);
@@ -92,7 +92,7 @@ void ControllerModel::checkPlant() const {
   const auto& cj = copy_->joints();
   if (!plant_.finalized())
     throw std::invalid_argument("ControllerModel: plant " + plant_.description().source + " is not finalized");
-  if (plant_.system().getDefaultState().getNQ() != state_.getNQ())
+  if (plant_.system().getDefaultState().getNQ() != nq_)
     throw std::invalid_argument("ControllerModel: controller model of " + plant_.description().source +
                                 " has a different number of q from the plant");
   for (size_t i = 0; i < pj.size(); ++i)
@@ -101,13 +101,13 @@ void ControllerModel::checkPlant() const {
                                   "' has a different q index in the controller model");
 }
 
-const SimTK::State& ControllerModel::sync(const SimTK::State& plant_state) const {
+const SimTK::State& ControllerModel::sync(const SimTK::State& plant_state, SimTK::State& model_state) const {
   if (shares_plant_) return plant_state;
-  state_.setTime(plant_state.getTime());
-  state_.updQ() = plant_state.getQ();
-  state_.updU() = plant_state.getU();
-  copy_->system().realize(state_, SimTK::Stage::Velocity);
-  return state_;
+  model_state.setTime(plant_state.getTime());
+  model_state.updQ() = plant_state.getQ();
+  model_state.updU() = plant_state.getU();
+  copy_->system().realize(model_state, SimTK::Stage::Velocity);
+  return model_state;
 }
 
 }  // namespace handsim

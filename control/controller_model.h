@@ -4,9 +4,12 @@
 // Exact model (no mismatch): the control law evaluates M, C, G on the plant's
 // own State (already realized to Velocity when Simbody asks for forces): no
 // copy, nothing to keep in step. With a model mismatch, the controller owns a
-// HandModel built from a perturbed copy of the plant's HandDescription and its
-// own State; each evaluation copies the plant's t, q, u into that State and
-// realizes it to Stage::Velocity, so M, C, G come from the controller's belief.
+// HandModel built from a perturbed copy of the plant's HandDescription; each
+// run owns a State of that copy (makeState(), kept by the controllers in a
+// cache entry of the plant's State) and each evaluation copies the plant's
+// t, q, u into it and realizes it to Stage::Velocity, so M, C, G come from the
+// controller's belief. A ControllerModel holds no per-run data: it is
+// immutable once built and may be shared by runs and threads.
 //
 // The private model is built without coupling constraints, joint stops or
 // dampers: the laws use only M, C and gravity (inverse dynamics ignores
@@ -69,12 +72,18 @@ class ControllerModel {
   const HandModel& copy() const { return *copy_; }
   const ActuationMap& actuation() const { return map_; }
 
-  /// State to evaluate the law on: the plant state itself (exact model), or
-  /// the private State with the plant's t, q, u copied in and realized to
-  /// Velocity (no allocation). `plant_state` must be realized to Velocity.
-  const SimTK::State& sync(const SimTK::State& plant_state) const;
-  /// A private State of copy() for scratch uses (e.g. Jacobians at IK poses).
-  SimTK::State& scratch() const { return scratch_; }
+  /// State to evaluate the law on: the plant state itself (exact model;
+  /// `model_state` is not touched), or `model_state` (a State of copy(), from
+  /// makeState(), owned by the run) with the plant's t, q, u copied in and
+  /// realized to Velocity (no allocation). `plant_state` must be realized to
+  /// Velocity.
+  const SimTK::State& sync(const SimTK::State& plant_state, SimTK::State& model_state) const;
+  /// A new State of copy() (realized to Position; allocates): a run's own
+  /// State for sync(), or for other uses of the copy (Jacobians at IK poses).
+  SimTK::State makeState() const { return copy_->makeState(); }
+  /// Number of q and u of copy() (and of a plant that passes checkPlant()).
+  int numQ() const { return nq_; }
+  int numU() const { return nu_; }
 
   /// Checks the (finalized) plant has the copy's joints at the same q
   /// indices. Throws std::invalid_argument naming the joint.
@@ -85,7 +94,7 @@ class ControllerModel {
   std::unique_ptr<HandModel> copy_;
   bool shares_plant_ = true;
   ActuationMap map_;
-  mutable SimTK::State state_, scratch_;
+  int nq_ = 0, nu_ = 0;
 };
 
 }  // namespace handsim

@@ -173,10 +173,22 @@ IkJointReference::IkJointReference(const HandModel& plant, std::vector<Cartesian
                                     " s is unreachable for finger " + t.ik->finger() + ": " + reason);
     }
   }
-  u_.resize(cm_.actuation().nu());
+}
+
+IkJointReference::Workspace IkJointReference::makeWorkspace() const {
+  Workspace ws;
+  ws.state = cm_.makeState();
+  ws.u.resize(cm_.actuation().nu());
+  return ws;
 }
 
 void IkJointReference::evaluate(double t_s, SimTK::Vector& q, SimTK::Vector& qdot, SimTK::Vector& qddot) const {
+  Workspace ws = makeWorkspace();
+  evaluate(t_s, ws, q, qdot, qddot);
+}
+
+void IkJointReference::evaluate(double t_s, Workspace& ws, SimTK::Vector& q, SimTK::Vector& qdot,
+                                SimTK::Vector& qddot) const {
   const ActuationMap& map = cm_.actuation();
   const int na = map.na();
   rest_->evaluate(t_s, q, qdot, qddot);
@@ -186,14 +198,14 @@ void IkJointReference::evaluate(double t_s, SimTK::Vector& q, SimTK::Vector& qdo
     SimTK::Vec3 p;
     tasks_[i].path->evaluate(t_s, p, v[i], acc[i]);
     std::string reason;
-    if (!tasks_[i].ik->solve(p, qf_, reason))
+    if (!tasks_[i].ik->solve(p, ws.qf, reason))
       throw std::runtime_error("IK: target " + fmtPoint(p) + " at t = " + std::to_string(t_s) +
                                " s is unreachable for finger " + tasks_[i].ik->finger() + ": " + reason);
-    for (size_t k = 0; k < dofs_[i].size(); ++k) q[dofs_[i][k].a] = (qf_[k] - dofs_[i][k].o) / dofs_[i][k].m;
+    for (size_t k = 0; k < dofs_[i].size(); ++k) q[dofs_[i][k].a] = (ws.qf[k] - dofs_[i][k].o) / dofs_[i][k].m;
   }
   if (tasks_.empty()) return;
   const HandModel& m = cm_.copy();
-  SimTK::State& s = cm_.scratch();
+  SimTK::State& s = ws.state;
   // q = S q_a + c
   s.setTime(t_s);
   map.expand(q, s.updQ());
@@ -202,10 +214,10 @@ void IkJointReference::evaluate(double t_s, SimTK::Vector& q, SimTK::Vector& qdo
   std::vector<Eigen::MatrixXd> Ja(tasks_.size(), Eigen::MatrixXd::Zero(3, na));
   for (size_t i = 0; i < tasks_.size(); ++i) {
     // J_a = J S (3 x na)
-    m.matter().calcStationJacobian(s, tip_mobod_[i], tip_B_[i], J_);
+    m.matter().calcStationJacobian(s, tip_mobod_[i], tip_B_[i], ws.J);
     for (int u = 0; u < map.nu(); ++u)
       if (map.act_of_u[u] >= 0)
-        for (int r = 0; r < 3; ++r) Ja[i](r, map.act_of_u[u]) += J_(r, u) * map.mult_of_u[u];
+        for (int r = 0; r < 3; ++r) Ja[i](r, map.act_of_u[u]) += ws.J(r, u) * map.mult_of_u[u];
   }
   // q̇_f = J_f⁺ (ṗ_d - J_o q̇_o), one task after another
   auto solveTask = [&](size_t i, const Eigen::Vector3d& rhs_full, SimTK::Vector& x) {
@@ -221,8 +233,8 @@ void IkJointReference::evaluate(double t_s, SimTK::Vector& q, SimTK::Vector& qdo
   };
   for (size_t i = 0; i < tasks_.size(); ++i) solveTask(i, Eigen::Vector3d(v[i][0], v[i][1], v[i][2]), qdot);
   // u = S q̇_a; q̈_f = J_f⁺ (p̈_d - J̇u - J_o q̈_o)
-  map.expand(qdot, u_);
-  s.updU() = u_;
+  map.expand(qdot, ws.u);
+  s.updU() = ws.u;
   m.system().realize(s, SimTK::Stage::Velocity);
   for (size_t i = 0; i < tasks_.size(); ++i) {
     const SimTK::Vec3 rhs = acc[i] - m.matter().calcBiasForStationJacobian(s, tip_mobod_[i], tip_B_[i]);
@@ -238,6 +250,16 @@ IkComputedTorque::IkComputedTorque(const HandModel& plant, std::shared_ptr<const
     tip_mobod_.push_back(li.mobod);
     tip_B_.push_back(li.X_BL.p());
   }
+}
+
+void IkComputedTorque::realizeTopology(SimTK::State& state) const {
+  JointComputedTorque::realizeTopology(state);
+  ik_index_ = allocateRunData(state, ik_ref_->makeWorkspace());
+}
+
+void IkComputedTorque::evaluateReference(const SimTK::State& plant_state, double t_s, SimTK::Vector& q,
+                                         SimTK::Vector& qdot, SimTK::Vector& qddot) const {
+  ik_ref_->evaluate(t_s, runData<IkJointReference::Workspace>(plant_state, ik_index_), q, qdot, qddot);
 }
 
 void IkComputedTorque::computeCommand(const SimTK::State& plant_state, ControlSample& out) const {

@@ -65,6 +65,21 @@ class IkJointReference : public JointReference {
   IkJointReference(const HandModel& plant, std::vector<CartesianIkTask> tasks,
                    std::shared_ptr<const JointReference> rest, double horizon_s, int num_checks = 200);
   int size() const override { return cm_.actuation().na(); }
+
+  /// Per-run scratch of evaluate(): a State of the nominal copy (Jacobians at
+  /// the IK pose) and buffers. One per run / thread; IkComputedTorque keeps
+  /// one in each plant State.
+  struct Workspace {
+    SimTK::State state;
+    std::vector<double> qf;
+    SimTK::Matrix J;
+    SimTK::Vector u;
+  };
+  /// A workspace sized for this reference (allocates: a State copy).
+  Workspace makeWorkspace() const;
+  /// q_d, q̇_d, q̈_d at t_s using `ws` (from makeWorkspace()) as scratch.
+  void evaluate(double t_s, Workspace& ws, SimTK::Vector& q, SimTK::Vector& qdot, SimTK::Vector& qddot) const;
+  /// The same with a fresh workspace per call (allocates; for callers without one).
   void evaluate(double t_s, SimTK::Vector& q, SimTK::Vector& qdot, SimTK::Vector& qddot) const override;
   const std::vector<CartesianIkTask>& tasks() const { return tasks_; }
 
@@ -79,9 +94,6 @@ class IkJointReference : public JointReference {
   std::vector<std::vector<Dof>> dofs_;                 // per task
   std::vector<SimTK::MobilizedBodyIndex> tip_mobod_;
   std::vector<SimTK::Vec3> tip_B_;
-  mutable std::vector<double> qf_;
-  mutable SimTK::Matrix J_;
-  mutable SimTK::Vector u_;
 };
 
 /// Joint computed torque on an IkJointReference; also logs desired and actual
@@ -90,14 +102,21 @@ class IkComputedTorque : public JointComputedTorque {
  public:
   IkComputedTorque(const HandModel& plant, std::shared_ptr<const IkJointReference> reference, const JointGains& gains,
                    const ControllerOptions& options = {});
+  /// Allocates the IK reference's Workspace in each State (after the joint law's entries).
+  void realizeTopology(SimTK::State& state) const override;
 
  protected:
   void computeCommand(const SimTK::State& plant_state, ControlSample& out) const override;
+  /// The IK reference evaluated with `plant_state`'s workspace.
+  void evaluateReference(const SimTK::State& plant_state, double t_s, SimTK::Vector& q, SimTK::Vector& qdot,
+                         SimTK::Vector& qddot) const override;
 
  private:
   std::shared_ptr<const IkJointReference> ik_ref_;
   std::vector<SimTK::MobilizedBodyIndex> tip_mobod_;
   std::vector<SimTK::Vec3> tip_B_;
+  // Topology information (set in realizeTopology), not per-run data.
+  mutable SimTK::CacheEntryIndex ik_index_;
 };
 
 /// Builds the IK reference (checking reachability before the run), the

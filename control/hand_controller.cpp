@@ -75,7 +75,28 @@ HandController::HandController(const HandModel& plant, const ControllerOptions& 
     if (!(limits_[a] >= 0))
       throw std::invalid_argument("controller: torque limit for '" + names_[a] + "' must be >= 0 (inf = none), got " +
                                   std::to_string(limits_[a]));
-  sat_events_.assign(numActuated(), 0);
+}
+
+void HandController::realizeTopology(SimTK::State& state) const {
+  ControllerRunData initial;
+  initial.saturation_events.assign(numActuated(), 0);
+  if (!cmodel_.sharesPlant()) initial.model_state = cmodel_.makeState();
+  run_index_ = allocateRunData(state, initial);
+}
+
+void HandController::checkState(const SimTK::State& state) const {
+  if (state.getNQ() != cmodel_.numQ() || state.getNU() != cmodel_.numU() || !run_index_.isValid())
+    throw std::invalid_argument("controller: plant state of " + plant_.description().source +
+                                " does not match the controller model");
+}
+
+const std::vector<long>& HandController::saturationEvents(const SimTK::State& state) const {
+  checkState(state);
+  return baseRunData(state).saturation_events;
+}
+
+const SimTK::State& HandController::modelState(const SimTK::State& plant_state) const {
+  return cmodel_.sync(plant_state, baseRunData(plant_state).model_state);
 }
 
 void HandController::readActuated(const SimTK::State& s, ControlSample& out) const {
@@ -108,6 +129,7 @@ void HandController::saturate(ControlSample& out) const {
 
 ControlSample HandController::sample(const SimTK::State& plant_state) const {
   cmodel_.checkPlant();
+  checkState(plant_state);
   ControlSample out;
   out.t_s = plant_state.getTime();
   computeCommand(plant_state, out);
@@ -117,18 +139,18 @@ ControlSample HandController::sample(const SimTK::State& plant_state) const {
 
 void HandController::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>&,
                                SimTK::Vector_<SimTK::Vec3>&, SimTK::Vector& mobilityForces) const {
-  if (state.getNQ() != cmodel_.scratch().getNQ() || state.getNU() != cmodel_.scratch().getNU())
-    throw std::invalid_argument("controller: plant state of " + plant_.description().source +
-                                " does not match the controller model");
-  scratch_.t_s = state.getTime();
-  computeCommand(state, scratch_);
-  saturate(scratch_);
+  checkState(state);
+  ControllerRunData& run = baseRunData(state);
+  ControlSample& cs = run.sample;
+  cs.t_s = state.getTime();
+  computeCommand(state, cs);
+  saturate(cs);
   // f[u_a] += tau_a (leader coordinates only)
   double* f = vecData(mobilityForces);
-  const double* tau = vecData(scratch_.tau);
+  const double* tau = vecData(cs.tau);
   for (int a = 0; a < numActuated(); ++a) {
     f[act_u_[a]] += tau[a];
-    if (scratch_.saturated[a]) ++sat_events_[a];
+    if (cs.saturated[a]) ++run.saturation_events[a];
   }
 }
 

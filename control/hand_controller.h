@@ -8,6 +8,16 @@
 // law is a pure function of t, q, u) and returns tau before and after
 // saturation, the desired q, q̇, q̈ and, for Cartesian controllers, desired and
 // actual fingertip positions. The experiment driver calls it at sample times.
+//
+// Model side and run side: a controller, like the HandModel it is part of, is
+// immutable once the model is finalized and may be shared by any number of
+// runs (States), also from several threads (one thread per State). Everything
+// an evaluation writes lives in the State: realizeTopology allocates cache
+// entries of the force subsystem (ControllerRunData here, one Scratch struct
+// per law in the derived classes), and calcForce / sample fetch them with
+// updCacheEntry. A copy of a State copies its entries (buffers and counts).
+// The only members set after construction are those cache-entry indices,
+// topology information as in Simbody's own subsystems, not per-run data.
 #pragma once
 #include <limits>
 #include <string>
@@ -62,6 +72,14 @@ struct ControlSample {
   int numSaturated() const;
 };
 
+/// Per-run data of a HandController, one per plant State (a cache entry of
+/// the force subsystem, allocated in realizeTopology).
+struct ControllerRunData {
+  ControlSample sample;                  ///< calcForce's command buffers (sized on first use)
+  std::vector<long> saturation_events;   ///< per DOF: force evaluations on this State with |tau_cmd| > limit
+  SimTK::State model_state;              ///< model mismatch: this run's State of the controller model (else empty)
+};
+
 class HandController : public SimTK::Force::Custom::Implementation {
  public:
   const HandModel& plant() const { return plant_; }
@@ -72,17 +90,24 @@ class HandController : public SimTK::Force::Custom::Implementation {
   const std::vector<double>& torqueLimits() const { return limits_; }
 
   /// The command at `plant_state` (realized to Velocity): exactly what
-  /// calcForce applies there. Throws std::invalid_argument if the plant's
+  /// calcForce applies there. Uses the scratch of `plant_state` (not the
+  /// saturation counts). Throws std::invalid_argument if the plant's
   /// topology does not match the controller model.
   ControlSample sample(const SimTK::State& plant_state) const;
-  /// Number of force evaluations (integrator stages included) in which DOF a
-  /// was saturated, since construction.
-  const std::vector<long>& saturationEvents() const { return sat_events_; }
+  /// Per actuated DOF a: the number of force evaluations (calcForce,
+  /// integrator stages included) on `state` in which DOF a was saturated; a
+  /// State copy carries the counts of its source. An integrator evaluates on
+  /// its own States: read the counts from the State it returns.
+  const std::vector<long>& saturationEvents(const SimTK::State& state) const;
 
-  /// mobilityForces[u_a] += sat(tau_a) for each actuated DOF a.
+  /// mobilityForces[u_a] += sat(tau_a) for each actuated DOF a; counts the
+  /// saturated DOFs in `state`'s saturationEvents.
   void calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
                  SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const override;
   SimTK::Real calcPotentialEnergy(const SimTK::State&) const override { return 0; }
+  /// Allocates the ControllerRunData cache entry of each State (derived
+  /// controllers with a Scratch of their own call this first).
+  void realizeTopology(SimTK::State& state) const override;
 
  protected:
   /// Throws std::invalid_argument on a torque_limit of the wrong size, NaN or
@@ -98,9 +123,26 @@ class HandController : public SimTK::Force::Custom::Implementation {
   static void ensureSize(SimTK::Vector& v, int n) {
     if (v.size() != n) v.resize(n);
   }
+  /// The State the law evaluates M, C, G on: `plant_state` itself (exact
+  /// model) or the run's controller-model State synced to it (mismatch).
+  const SimTK::State& modelState(const SimTK::State& plant_state) const;
+  /// Allocates a per-run cache entry holding a copy of `initial` in the force
+  /// subsystem of `state` (call from realizeTopology); returns its index.
+  template <class T>
+  SimTK::CacheEntryIndex allocateRunData(SimTK::State& state, const T& initial) const {
+    return plant_.forces().allocateLazyCacheEntry(state, SimTK::Stage::Topology, new SimTK::Value<T>(initial));
+  }
+  /// The per-run entry `index` (from allocateRunData) of `state`, writable:
+  /// the entry is scratch, never marked valid, and belongs to that State.
+  template <class T>
+  T& runData(const SimTK::State& state, SimTK::CacheEntryIndex index) const {
+    return SimTK::Value<T>::updDowncast(plant_.forces().updCacheEntry(state, index)).upd();
+  }
 
  private:
   void saturate(ControlSample& out) const;
+  ControllerRunData& baseRunData(const SimTK::State& state) const { return runData<ControllerRunData>(state, run_index_); }
+  void checkState(const SimTK::State& state) const;
 
   const HandModel& plant_;
   ControllerModel cmodel_;
@@ -108,8 +150,10 @@ class HandController : public SimTK::Force::Custom::Implementation {
   std::vector<int> act_u_;
   std::vector<double> limits_;
   bool saturate_ = true;
-  mutable ControlSample scratch_;
-  mutable std::vector<long> sat_events_;
+  // Topology information (set by realizeTopology, as Simbody's subsystems
+  // store their indices), not per-run data: where each State keeps its
+  // ControllerRunData.
+  mutable SimTK::CacheEntryIndex run_index_;
 };
 
 /// Adds a controller (constructed by the caller with `new`) to the plant's

@@ -51,7 +51,7 @@ StationTask fingertipTask(const HandModel& model, const std::string& tip_link, c
   const HandModel& copy = cm.copy();
   const LinkInfo& li = copy.link(tip_link);
   const ActuationMap& map = cm.actuation();
-  SimTK::State& s = cm.scratch();
+  SimTK::State s = cm.makeState();
   // Jacobian columns at three configurations: their span is the task space.
   Eigen::MatrixXd cols(3, 3 * map.na());
   std::vector<bool> moves(map.na(), false);
@@ -100,11 +100,7 @@ StationTask fingertipTask(const HandModel& model, const std::string& tip_link, c
 TaskSpaceComputedTorque::TaskSpaceComputedTorque(const HandModel& plant, const StationTask& task,
                                                  std::shared_ptr<const CartesianReference> reference,
                                                  const TaskSpaceGains& gains, const ControllerOptions& options)
-    : HandController(plant, options),
-      task_(task),
-      reference_(std::move(reference)),
-      gains_(gains),
-      ws_(controllerModel().dynamicsModel(), controllerModel().actuation()) {
+    : HandController(plant, options), task_(task), reference_(std::move(reference)), gains_(gains) {
   const std::string what = "TaskSpaceComputedTorque on '" + task.link + "'";
   if (!reference_) throw std::invalid_argument(what + ": no reference");
   requireGain(gains.kp_per_s2, what, "Kp");
@@ -114,25 +110,32 @@ TaskSpaceComputedTorque::TaskSpaceComputedTorque(const HandModel& plant, const S
   const LinkInfo& li = controllerModel().copy().link(task.link);
   mobod_ = li.mobod;
   p_B_ = li.X_BL * task.p_L;
+}
+
+void TaskSpaceComputedTorque::realizeTopology(SimTK::State& state) const {
+  HandController::realizeTopology(state);
   const int na = numActuated(), k = static_cast<int>(P_.rows());
-  b_a_.resize(na);
-  Ja_.resize(k, na);
-  Ma_.resize(na, na);
-  MinvJt_.resize(na, k);
-  Lambda_.resize(k, k);
-  Jbar_.resize(na, k);
-  Nt_.resize(na, na);
-  b_.resize(na);
-  qdot_.resize(na);
-  F_.resize(k);
-  tau_.resize(na);
-  xstar_.resize(k);
+  Scratch sc(InverseDynamicsWorkspace(controllerModel().dynamicsModel(), controllerModel().actuation()));
+  sc.b_a.resize(na);
+  sc.Ja.resize(k, na);
+  sc.Ma.resize(na, na);
+  sc.MinvJt.resize(na, k);
+  sc.Lambda.resize(k, k);
+  sc.Jbar.resize(na, k);
+  sc.Nt.resize(na, na);
+  sc.b.resize(na);
+  sc.qdot.resize(na);
+  sc.F.resize(k);
+  sc.tau.resize(na);
+  sc.xstar.resize(k);
+  scratch_index_ = allocateRunData(state, sc);
 }
 
 void TaskSpaceComputedTorque::computeCommand(const SimTK::State& plant_state, ControlSample& out) const {
   const ControllerModel& cm = controllerModel();
-  const SimTK::State& s = cm.sync(plant_state);
+  const SimTK::State& s = modelState(plant_state);
   const HandModel& m = cm.dynamicsModel();
+  Scratch& sc = runData<Scratch>(plant_state, scratch_index_);
   const int na = numActuated();
   readActuated(s, out);
   if (out.p_des_W.size() != 1) {
@@ -143,36 +146,36 @@ void TaskSpaceComputedTorque::computeCommand(const SimTK::State& plant_state, Co
   reference_->evaluate(s.getTime(), out.p_des_W[0], v_des, a_des);
   stationKinematics(m.matter(), s, mobod_, p_B_, out.p_W[0], v_W);
   // J (3 x nu), J̇u, M_a = Sᵀ M S, b_a = Sᵀ (C + G)
-  m.matter().calcStationJacobian(s, mobod_, p_B_, J_);
+  m.matter().calcStationJacobian(s, mobod_, p_B_, sc.J);
   const SimTK::Vec3 Jdotu = m.matter().calcBiasForStationJacobian(s, mobod_, p_B_);
-  reducedTaskJacobian(J_, cm.actuation(), P_, Ja_);
-  ws_.reducedMassMatrix(s, M_a_);
-  ws_.biasTorque(s, b_a_);
+  reducedTaskJacobian(sc.J, cm.actuation(), P_, sc.Ja);
+  sc.ws.reducedMassMatrix(s, sc.M_a);
+  sc.ws.biasTorque(s, sc.b_a);
   for (int i = 0; i < na; ++i) {
-    b_[i] = b_a_[i];
-    qdot_[i] = out.qdot[i];
-    for (int j = 0; j < na; ++j) Ma_(i, j) = M_a_(i, j);
+    sc.b[i] = sc.b_a[i];
+    sc.qdot[i] = out.qdot[i];
+    for (int j = 0; j < na; ++j) sc.Ma(i, j) = sc.M_a(i, j);
   }
   // Λ = (J M⁻¹ Jᵀ)⁻¹, J̄ = M⁻¹ Jᵀ Λ
-  const Eigen::LLT<Eigen::MatrixXd> Mllt(Ma_);
-  MinvJt_ = Mllt.solve(Ja_.transpose());
-  Lambda_ = (Ja_ * MinvJt_).inverse();
-  Jbar_.noalias() = MinvJt_ * Lambda_;
+  const Eigen::LLT<Eigen::MatrixXd> Mllt(sc.Ma);
+  sc.MinvJt = Mllt.solve(sc.Ja.transpose());
+  sc.Lambda = (sc.Ja * sc.MinvJt).inverse();
+  sc.Jbar.noalias() = sc.MinvJt * sc.Lambda;
   // x* = P (ẍd + Kd ė + Kp e)
   const SimTK::Vec3 acc_star =
       a_des + gains_.kd_per_s * (v_des - v_W) + gains_.kp_per_s2 * (out.p_des_W[0] - out.p_W[0]);
   const Eigen::Vector3d acc_star_e(acc_star[0], acc_star[1], acc_star[2]), Jdotu_e(Jdotu[0], Jdotu[1], Jdotu[2]);
-  xstar_.noalias() = P_ * (acc_star_e - Jdotu_e);
+  sc.xstar.noalias() = P_ * (acc_star_e - Jdotu_e);
   // F = Λ (x* - P J̇u) + J̄ᵀ b_a  (= Λ x* + μ + p)
-  F_.noalias() = Lambda_ * xstar_;
-  F_.noalias() += Jbar_.transpose() * b_;
+  sc.F.noalias() = sc.Lambda * sc.xstar;
+  sc.F.noalias() += sc.Jbar.transpose() * sc.b;
   // τ = Jᵀ F + (I - Jᵀ J̄ᵀ)(b_a - c q̇)
-  Nt_.setIdentity();
-  Nt_.noalias() -= Ja_.transpose() * Jbar_.transpose();
-  tau_.noalias() = Ja_.transpose() * F_;
-  tau_.noalias() += Nt_ * (b_ - gains_.null_damping_Nms * qdot_);
+  sc.Nt.setIdentity();
+  sc.Nt.noalias() -= sc.Ja.transpose() * sc.Jbar.transpose();
+  sc.tau.noalias() = sc.Ja.transpose() * sc.F;
+  sc.tau.noalias() += sc.Nt * (sc.b - gains_.null_damping_Nms * sc.qdot);
   ensureSize(out.tau_cmd, na);
-  for (int a = 0; a < na; ++a) out.tau_cmd[a] = tau_[a];
+  for (int a = 0; a < na; ++a) out.tau_cmd[a] = sc.tau[a];
 }
 
 JacobianTransposePd::JacobianTransposePd(const HandModel& plant, const StationTask& task,
@@ -190,10 +193,16 @@ JacobianTransposePd::JacobianTransposePd(const HandModel& plant, const StationTa
   p_B_ = li.X_BL * task.p_L;
 }
 
+void JacobianTransposePd::realizeTopology(SimTK::State& state) const {
+  HandController::realizeTopology(state);
+  scratch_index_ = allocateRunData(state, Scratch{});
+}
+
 void JacobianTransposePd::computeCommand(const SimTK::State& plant_state, ControlSample& out) const {
   const ControllerModel& cm = controllerModel();
-  const SimTK::State& s = cm.sync(plant_state);
+  const SimTK::State& s = modelState(plant_state);
   const HandModel& m = cm.dynamicsModel();
+  Scratch& sc = runData<Scratch>(plant_state, scratch_index_);
   const int na = numActuated();
   readActuated(s, out);
   if (out.p_des_W.size() != 1) {
@@ -203,9 +212,9 @@ void JacobianTransposePd::computeCommand(const SimTK::State& plant_state, Contro
   SimTK::Vec3 v_des, a_des, v_W;
   reference_->evaluate(s.getTime(), out.p_des_W[0], v_des, a_des);
   stationKinematics(m.matter(), s, mobod_, p_B_, out.p_W[0], v_W);
-  m.matter().calcStationJacobian(s, mobod_, p_B_, J_);
+  m.matter().calcStationJacobian(s, mobod_, p_B_, sc.J);
   Eigen::MatrixXd Ja;
-  reducedTaskJacobian(J_, cm.actuation(), P_, Ja);
+  reducedTaskJacobian(sc.J, cm.actuation(), P_, Ja);
   // F = P (K_x e + B_x ė);  τ = J_aᵀ F - c q̇_a
   const SimTK::Vec3 F_W =
       gains_.stiffness_N_per_m * (out.p_des_W[0] - out.p_W[0]) + gains_.damping_Ns_per_m * (v_des - v_W);

@@ -62,6 +62,18 @@ class TaskSpaceComputedTorque : public HandController {
                           std::shared_ptr<const CartesianReference> reference, const TaskSpaceGains& gains,
                           const ControllerOptions& options = {});
   const StationTask& task() const { return task_; }
+  /// Allocates this law's Scratch in each State (after HandController's entry).
+  void realizeTopology(SimTK::State& state) const override;
+
+  /// Per-run buffers of the law (a cache entry of each plant State).
+  struct Scratch {
+    explicit Scratch(const InverseDynamicsWorkspace& workspace) : ws(workspace) {}
+    InverseDynamicsWorkspace ws;
+    SimTK::Matrix J, M_a;
+    SimTK::Vector b_a;
+    Eigen::MatrixXd Ja, Ma, MinvJt, Lambda, Jbar, Nt;
+    Eigen::VectorXd b, qdot, F, tau, xstar;
+  };
 
  protected:
   void computeCommand(const SimTK::State& plant_state, ControlSample& out) const override;
@@ -73,11 +85,8 @@ class TaskSpaceComputedTorque : public HandController {
   SimTK::MobilizedBodyIndex mobod_;
   SimTK::Vec3 p_B_;                       // station in the body frame
   Eigen::MatrixXd P_;                     // k x 3
-  mutable InverseDynamicsWorkspace ws_;
-  mutable SimTK::Matrix J_, M_a_;
-  mutable SimTK::Vector b_a_;
-  mutable Eigen::MatrixXd Ja_, Ma_, MinvJt_, Lambda_, Jbar_, Nt_;
-  mutable Eigen::VectorXd b_, qdot_, F_, tau_, xstar_;
+  // Topology information (set in realizeTopology), not per-run data.
+  mutable SimTK::CacheEntryIndex scratch_index_;
 };
 
 struct JacobianTransposeGains {
@@ -93,6 +102,13 @@ class JacobianTransposePd : public HandController {
                       std::shared_ptr<const CartesianReference> reference, const JacobianTransposeGains& gains,
                       const ControllerOptions& options = {});
   const StationTask& task() const { return task_; }
+  /// Allocates this law's Scratch in each State (after HandController's entry).
+  void realizeTopology(SimTK::State& state) const override;
+
+  /// Per-run buffers of the law (a cache entry of each plant State).
+  struct Scratch {
+    SimTK::Matrix J;
+  };
 
  protected:
   void computeCommand(const SimTK::State& plant_state, ControlSample& out) const override;
@@ -104,7 +120,8 @@ class JacobianTransposePd : public HandController {
   SimTK::MobilizedBodyIndex mobod_;
   SimTK::Vec3 p_B_;
   Eigen::MatrixXd P_;
-  mutable SimTK::Matrix J_;
+  // Topology information (set in realizeTopology), not per-run data.
+  mutable SimTK::CacheEntryIndex scratch_index_;
 };
 
 /// Build, add to plant.forces() (before plant.finalize()) and return for logging.

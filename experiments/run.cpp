@@ -450,7 +450,7 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   meta["metrics"] = mj;
   if (has_ctrl) {
     ordered_json sat;
-    for (int a = 0; a < na; ++a) sat[ex->actuated[a]] = ex->controller->saturationEvents()[a];
+    for (int a = 0; a < na; ++a) sat[ex->actuated[a]] = ex->controller->saturationEvents(ex->state)[a];
     meta["saturation_events"] = sat;
   }
   meta["config"] = ordered_json::parse(configToJson(cfg));

@@ -97,9 +97,10 @@ TEST(ControllerModel, MassScaledCopyGivesScaledInverseDynamics) {
   InverseDynamicsWorkspace w_exact(exact.dynamicsModel(), exact.actuation());
   InverseDynamicsWorkspace w_heavy(heavy.dynamicsModel(), heavy.actuation());
   SimTK::Vector tau(4), tau_heavy(4);
-  w_exact.computedTorque(exact.sync(s), v, tau);
-  w_heavy.computedTorque(heavy.sync(s), v, tau_heavy);
-  const SimTK::State& hs = heavy.sync(s);
+  SimTK::State exact_s = exact.makeState(), heavy_s = heavy.makeState();
+  w_exact.computedTorque(exact.sync(s, exact_s), v, tau);
+  w_heavy.computedTorque(heavy.sync(s, heavy_s), v, tau_heavy);
+  const SimTK::State& hs = heavy.sync(s, heavy_s);
   for (int i = 0; i < s.getNQ(); ++i) {
     EXPECT_EQ(hs.getQ()[i], s.getQ()[i]);
     EXPECT_EQ(hs.getU()[i], s.getU()[i]);

@@ -98,6 +98,6 @@ TEST(HandController, SaturationIsReportedAndApplied) {
   SimTK::Vector f(s.getNU(), 0.0);
   ct.calcForce(s, F, P, f);
   EXPECT_EQ(f[model.joints()[model.jointIndex("j1")].q_index], cs.tau[0]);
-  EXPECT_EQ(ct.saturationEvents()[0], 1);
-  EXPECT_EQ(ct.saturationEvents()[1], 0);
+  EXPECT_EQ(ct.saturationEvents(s)[0], 1);
+  EXPECT_EQ(ct.saturationEvents(s)[1], 0);
 }
