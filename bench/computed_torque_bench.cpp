@@ -66,7 +66,7 @@ void BM_TaskSpaceCT_Planar(benchmark::State& bs) {
   HandModel model(loadUrdfFile(hand("planar_finger.urdf")));
   const SimTK::Vec3 p(0.06, 0, 0.05);
   auto& c = addTaskSpaceComputedTorque(model, fingertipTask(model, "tip"), makeCartesianMinimumJerk(p, p + 0.01, 0, 1),
-                                       {900, 60, 0.0});
+                                       {{900}, {60}, 0.0});
   model.finalize();
   runForce(bs, model, c, SimTK::Vector(2, 0.4));
 }
@@ -78,7 +78,7 @@ void BM_TaskSpaceCT_BarrettUncoupledF1(benchmark::State& bs) {
   HandModel model(loadUrdfFile(hand("barrett_bh8.urdf")), opt);
   const SimTK::Vec3 p(0.1, 0, 0.05);
   auto& c = addTaskSpaceComputedTorque(model, fingertipTask(model, "f1_tip"), makeCartesianMinimumJerk(p, p + 0.01, 0, 1),
-                                       {900, 60, 0.05});
+                                       {{900}, {60}, 0.05});
   model.finalize();
   runForce(bs, model, c, SimTK::Vector(8, 0.4));
 }

@@ -36,6 +36,26 @@ void requireGain(double v, const std::string& what, const std::string& name) {
     throw std::invalid_argument(what + ": " + name + " must be finite and >= 0, got " + std::to_string(v));
 }
 
+// One gain per task axis from `given` (1 entry: all k axes; k entries: one
+// per axis), each finite and >= 0.
+std::vector<double> perAxisGains(const std::vector<double>& given, int k, const std::string& what,
+                                 const std::string& name) {
+  if (given.size() != 1 && given.size() != static_cast<size_t>(k))
+    throw std::invalid_argument(what + ": " + name + " has " + std::to_string(given.size()) +
+                                " entries, expected 1 (all task axes) or " + std::to_string(k) +
+                                " (one per task axis)");
+  std::vector<double> out = given.size() == 1 ? std::vector<double>(k, given.front()) : given;
+  for (int i = 0; i < k; ++i)
+    requireGain(out[i], what, given.size() == 1 ? name : name + " of task axis " + std::to_string(i));
+  return out;
+}
+
+bool allEqual(const std::vector<double>& v) {
+  for (double x : v)
+    if (x != v.front()) return false;
+  return true;
+}
+
 // Station location and velocity in World.
 void stationKinematics(const SimTK::SimbodyMatterSubsystem& matter, const SimTK::State& s,
                        SimTK::MobilizedBodyIndex mb, const SimTK::Vec3& p_B, SimTK::Vec3& p_W, SimTK::Vec3& v_W) {
@@ -103,10 +123,12 @@ TaskSpaceComputedTorque::TaskSpaceComputedTorque(const HandModel& plant, const S
     : HandController(plant, options), task_(task), reference_(std::move(reference)), gains_(gains) {
   const std::string what = "TaskSpaceComputedTorque on '" + task.link + "'";
   if (!reference_) throw std::invalid_argument(what + ": no reference");
-  requireGain(gains.kp_per_s2, what, "Kp");
-  requireGain(gains.kd_per_s, what, "Kd");
-  requireGain(gains.null_damping_Nms, what, "null-space damping");
   P_ = axesMatrix(task_);
+  const int k = static_cast<int>(P_.rows());
+  kp_ = perAxisGains(gains.kp_per_s2, k, what, "Kp");
+  kd_ = perAxisGains(gains.kd_per_s, k, what, "Kd");
+  uniform_ = allEqual(kp_) && allEqual(kd_);
+  requireGain(gains.null_damping_Nms, what, "null-space damping");
   const LinkInfo& li = controllerModel().copy().link(task.link);
   mobod_ = li.mobod;
   p_B_ = li.X_BL * task.p_L;
@@ -161,11 +183,19 @@ void TaskSpaceComputedTorque::computeCommand(const SimTK::State& plant_state, Co
   sc.MinvJt = Mllt.solve(sc.Ja.transpose());
   sc.Lambda = (sc.Ja * sc.MinvJt).inverse();
   sc.Jbar.noalias() = sc.MinvJt * sc.Lambda;
-  // x* = P (ẍd + Kd ė + Kp e)
-  const SimTK::Vec3 acc_star =
-      a_des + gains_.kd_per_s * (v_des - v_W) + gains_.kp_per_s2 * (out.p_des_W[0] - out.p_W[0]);
-  const Eigen::Vector3d acc_star_e(acc_star[0], acc_star[1], acc_star[2]), Jdotu_e(Jdotu[0], Jdotu[1], Jdotu[2]);
-  sc.xstar.noalias() = P_ * (acc_star_e - Jdotu_e);
+  const Eigen::Vector3d Jdotu_e(Jdotu[0], Jdotu[1], Jdotu[2]);
+  if (uniform_) {
+    // x* = P (ẍd + Kd (ṗd - ṗ) + Kp (pd - p) - J̇u), scalar Kp, Kd (World expression)
+    const SimTK::Vec3 acc_star = a_des + kd_[0] * (v_des - v_W) + kp_[0] * (out.p_des_W[0] - out.p_W[0]);
+    const Eigen::Vector3d acc_star_e(acc_star[0], acc_star[1], acc_star[2]);
+    sc.xstar.noalias() = P_ * (acc_star_e - Jdotu_e);
+  } else {
+    // x*_i = P_i (ẍd - J̇u) + kd_i ė_i + kp_i e_i,  e_i = P_i (pd - p), ė_i = P_i (ṗd - ṗ)
+    const SimTK::Vec3 e_W = out.p_des_W[0] - out.p_W[0], ed_W = v_des - v_W;
+    const Eigen::Vector3d a_e(a_des[0], a_des[1], a_des[2]), e(e_W[0], e_W[1], e_W[2]), ed(ed_W[0], ed_W[1], ed_W[2]);
+    for (int i = 0; i < P_.rows(); ++i)
+      sc.xstar[i] = P_.row(i).dot(a_e - Jdotu_e) + kd_[i] * P_.row(i).dot(ed) + kp_[i] * P_.row(i).dot(e);
+  }
   // F = Λ (x* - P J̇u) + J̄ᵀ b_a  (= Λ x* + μ + p)
   sc.F.noalias() = sc.Lambda * sc.xstar;
   sc.F.noalias() += sc.Jbar.transpose() * sc.b;
@@ -184,10 +214,12 @@ JacobianTransposePd::JacobianTransposePd(const HandModel& plant, const StationTa
     : HandController(plant, options), task_(task), reference_(std::move(reference)), gains_(gains) {
   const std::string what = "JacobianTransposePd on '" + task.link + "'";
   if (!reference_) throw std::invalid_argument(what + ": no reference");
-  requireGain(gains.stiffness_N_per_m, what, "stiffness");
-  requireGain(gains.damping_Ns_per_m, what, "damping");
-  requireGain(gains.joint_damping_Nms, what, "joint damping");
   P_ = axesMatrix(task_);
+  const int k = static_cast<int>(P_.rows());
+  K_ = perAxisGains(gains.stiffness_N_per_m, k, what, "stiffness (N/m)");
+  B_ = perAxisGains(gains.damping_Ns_per_m, k, what, "damping (N s/m)");
+  uniform_ = allEqual(K_) && allEqual(B_);
+  requireGain(gains.joint_damping_Nms, what, "joint damping");
   const LinkInfo& li = controllerModel().copy().link(task.link);
   mobod_ = li.mobod;
   p_B_ = li.X_BL * task.p_L;
@@ -215,10 +247,19 @@ void JacobianTransposePd::computeCommand(const SimTK::State& plant_state, Contro
   m.matter().calcStationJacobian(s, mobod_, p_B_, sc.J);
   Eigen::MatrixXd Ja;
   reducedTaskJacobian(sc.J, cm.actuation(), P_, Ja);
-  // F = P (K_x e + B_x ė);  τ = J_aᵀ F - c q̇_a
-  const SimTK::Vec3 F_W =
-      gains_.stiffness_N_per_m * (out.p_des_W[0] - out.p_W[0]) + gains_.damping_Ns_per_m * (v_des - v_W);
-  const Eigen::VectorXd F = P_ * Eigen::Vector3d(F_W[0], F_W[1], F_W[2]);
+  Eigen::VectorXd F;
+  if (uniform_) {
+    // F = P (K_x (pd - p) + B_x (ṗd - ṗ)), scalar K_x, B_x (World expression)
+    const SimTK::Vec3 F_W = K_[0] * (out.p_des_W[0] - out.p_W[0]) + B_[0] * (v_des - v_W);
+    F = P_ * Eigen::Vector3d(F_W[0], F_W[1], F_W[2]);
+  } else {
+    // F_i = K_i e_i + B_i ė_i,  e_i = P_i (pd - p), ė_i = P_i (ṗd - ṗ)
+    const SimTK::Vec3 e_W = out.p_des_W[0] - out.p_W[0], ed_W = v_des - v_W;
+    const Eigen::Vector3d e(e_W[0], e_W[1], e_W[2]), ed(ed_W[0], ed_W[1], ed_W[2]);
+    F.resize(P_.rows());
+    for (int i = 0; i < P_.rows(); ++i) F[i] = K_[i] * P_.row(i).dot(e) + B_[i] * P_.row(i).dot(ed);
+  }
+  // τ = J_aᵀ F - c q̇_a
   const Eigen::VectorXd tau = Ja.transpose() * F;
   ensureSize(out.tau_cmd, na);
   for (int a = 0; a < na; ++a) out.tau_cmd[a] = tau[a] - gains_.joint_damping_Nms * out.qdot[a];

@@ -131,14 +131,14 @@ HandController* addCartesianController(const Config& cfg, Experiment& ex, const 
   const StationTask task = fingertipTask(model, k.target_link);
   if (k.kind == "task_space") {
     TaskSpaceGains g;
-    g.kp_per_s2 = gains.kp_per_s2.front();
-    g.kd_per_s = gains.kd_per_s.front();
+    g.kp_per_s2 = {gains.kp_per_s2.front()};
+    g.kd_per_s = {gains.kd_per_s.front()};
     g.null_damping_Nms = k.null_space_damping_Nms;
     return &addTaskSpaceComputedTorque(model, task, path, g, copt);
   }
   JacobianTransposeGains g;
-  g.stiffness_N_per_m = gains.kp_per_s2.front();
-  g.damping_Ns_per_m = gains.kd_per_s.front();
+  g.stiffness_N_per_m = {gains.kp_per_s2.front()};
+  g.damping_Ns_per_m = {gains.kd_per_s.front()};
   g.joint_damping_Nms = k.null_space_damping_Nms;
   return &addJacobianTransposePd(model, task, path, g, copt);
 }

@@ -119,8 +119,8 @@ TEST(ControllerScratch, TaskSpaceComputedTorqueWithMismatchIsPerState) {
   ControllerOptions opt;
   opt.mismatch.mass_scale = 1.2;
   TaskSpaceGains g;
-  g.kp_per_s2 = 400;
-  g.kd_per_s = 40;
+  g.kp_per_s2 = {400, 900};
+  g.kd_per_s = {40, 60};
   const TaskSpaceComputedTorque& c =
       addTaskSpaceComputedTorque(model, fingertipTask(model, "tip"), makeCartesianMinimumJerk(p0, pf, 0.0, 1.0), g, opt);
   model.finalize();
@@ -132,7 +132,7 @@ TEST(ControllerScratch, JacobianTransposePdIsPerState) {
   HandModel model(loadUrdfFile(hand("planar_finger.urdf")));
   const SimTK::Vec3 target = tipAt(model, vec({0.6, 0.8}), "tip");
   const JacobianTransposePd& c = addJacobianTransposePd(model, fingertipTask(model, "tip"),
-                                                        makeCartesianStep(target, target, 0.0), {300, 4, 0.002});
+                                                        makeCartesianStep(target, target, 0.0), {{300}, {4}, 0.002});
   model.finalize();
   expectPerStateEvaluation(model, c, stateAt(model, 0.1, vec({0.5, 0.9}), vec({0.1, 0.2})),
                            stateAt(model, 0.4, vec({0.7, 0.6}), vec({-0.3, 0.1})));
