@@ -291,6 +291,7 @@ Config parseConfig(const YAML::Node& root, const std::string& source) {
   if (!root || !root.IsMap()) r.fail(root, "(top level)", "expected a mapping of sections");
   Config c;
   c.source = source;
+  c.input = root;
   if (root["kind"]) {
     if (!root["kind"].IsScalar()) r.fail(root["kind"], "kind", "expected a kind name");
     c.kind = root["kind"].Scalar();
@@ -325,6 +326,22 @@ Config parseConfig(const YAML::Node& root, const std::string& source) {
   kind.check(r, root, c);
   if (root["sweep"]) c.sweep = parseSweep(r, root["sweep"]);
   return c;
+}
+
+std::string locatedMessage(const Config& cfg, const std::string& key, const std::string& what) {
+  YAML::Node n = cfg.input;
+  int line = -1;
+  std::stringstream ss(key);
+  for (std::string part; n && std::getline(ss, part, '.');) {
+    YAML::Node next;
+    const bool digits = !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit);
+    if (n.IsSequence() && digits && std::stoul(part) < n.size()) next.reset(n[std::stoul(part)]);
+    else if (n.IsMap() && n[part]) next.reset(n[part]);
+    else break;
+    n.reset(next);
+    if (n.Mark().line >= 0) line = n.Mark().line;
+  }
+  return cfg.source + (line >= 0 ? ":" + std::to_string(line + 1) : "") + ": " + key + ": " + what;
 }
 
 Config loadConfig(const std::string& path) {

@@ -166,12 +166,17 @@ struct Config {
   std::shared_ptr<const KindConfig> own;  ///< the kind's own section
   std::vector<std::string> sections;      ///< top-level sections given in the file
   YAML::Node record;                ///< the resolved config: every default, absolute paths (valid input)
+  YAML::Node input;                 ///< the tree as read (for the file:line of later errors)
 
   /// The kind's own section as its type (the kind's files only).
   template <class C>
   const C& ownAs() const { return dynamic_cast<const C&>(*own); }
   bool given(const std::string& section) const;
 };
+
+/// "source:line: key: what", the line of the deepest element of the dotted
+/// `key` found in the input (for errors found after parsing, e.g. against the model).
+std::string locatedMessage(const Config& cfg, const std::string& key, const std::string& what);
 
 /// Reads and validates a config file (or a run's meta.json: its "config").
 /// Throws ConfigError (file:line: key: ...).

@@ -1,53 +1,90 @@
-// `handsim grasp` (experiments/grasp_driver.h): the seed's mug example (a
-// BarrettHand wrap grasp of a cylinder), breakaway only on fingers whose
-// proximal link is obstructed, re-engagement on reversal, output files, and
-// bad input naming the key.
-#include "experiments/grasp_driver.h"
-
+// Kind `grasp` (experiments/kinds/grasp.h) through the experiment engine
+// (runExperiment, `handsim run`): the seed's mug example (a BarrettHand wrap
+// grasp of a cylinder), breakaway only on fingers whose proximal link is
+// obstructed, re-engagement on reversal, the output files and metrics, the
+// resolved config reproducing the run, and bad input naming the key.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <nlohmann/json.hpp>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
 
+#include "contact/grasp_wrench_space.h"
 #include "contact/link_contact_points.h"
-#include "experiments/atomic_file.h"
+#include "experiments/config.h"
+#include "experiments/runner.h"
 #include "model/urdf_loader.h"
+#include "tests/experiments_test_util.h"
 
 namespace fs = std::filesystem;
+using nlohmann::json;
 
 namespace handsim {
 namespace {
 
-// ε recomputed from quality.json's contacts must match the driver's (same hull code, same input).
+// ε recomputed from quality.json's contacts must match the run's (same hull code, same input).
 constexpr double kEpsilonRecomputeTol = 1e-9;
 
-const std::string kConfig = std::string(HANDSIM_SOURCE_DIR) + "/experiments/configs/barrett_grasp_cylinder.yaml";
+const std::string kConfig = test::shippedConfig("barrett_grasp_cylinder.yaml");
 
-YAML::Node shipped() { return YAML::LoadFile(kConfig); }
+YAML::Node shipped() { return readConfigYaml(kConfig); }
 
 std::string tempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("handsim_grasp_test_" + name);
+  const fs::path p = fs::temp_directory_path() / ("handsim_grasp_kind_test_" + name);
   fs::remove_all(p);
   return p.string();
 }
 
+RunOutcome run(const YAML::Node& root, const std::string& out_dir) { return runExperiment(parseConfig(root, kConfig), out_dir); }
+
 std::string errorOf(const YAML::Node& root) {
   try {
-    runGrasp(parseGraspConfig(root, kConfig), tempDir("bad"));
+    runExperiment(parseConfig(root, kConfig), tempDir("bad"));
   } catch (const ConfigError& e) {
     return e.what();
   }
   return "no error";
 }
 
-std::set<std::string> contactLinks(const GraspOutcome& g) {
+// The error of a config given as text, parsed as if it were the shipped file
+// (relative paths resolve the same; messages carry its name and line numbers).
+std::string errorOfText(const std::string& text) {
+  try {
+    runExperiment(parseConfig(YAML::Load(text), kConfig), tempDir("bad_text"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "no error";
+}
+
+// The shipped config's text with the first `from` replaced by `to`; *line is its 1-based line.
+std::string shippedTextWith(const std::string& from, const std::string& to, int* line = nullptr) {
+  std::string text = test::slurp(kConfig);
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (line) *line = 1 + static_cast<int>(std::count(text.begin(), text.begin() + at, '\n'));
+  return text.replace(at, from.size(), to);
+}
+
+json readJson(const std::string& path) { return json::parse(test::slurp(path)); }
+
+std::set<std::string> contactLinks(const json& quality) {
   std::set<std::string> s;
-  for (const auto& c : g.final_contacts) s.insert(c.link);
+  for (const auto& c : quality["contacts"]) s.insert(c["link"].get<std::string>());
   return s;
+}
+
+const json& motorOf(const json& quality, const std::string& joint) {
+  for (const auto& m : quality["motors"])
+    if (m["joint"] == joint) return m;
+  static const json none;
+  ADD_FAILURE() << "no motor " << joint << " in quality.json";
+  return none;
 }
 
 // Closed-form onset of a proximal contact (planar, in the finger's flexion
@@ -91,63 +128,89 @@ std::map<std::string, std::vector<std::string>> readCsv(const std::string& path)
   return cols;
 }
 
-TEST(GraspDriver, BarrettWrapsMugInForceClosureAndBreaksAwayWhereProximalLinksAreStopped) {
+const char* const kGraspFiles[] = {"trajectory.csv", "grasp.csv",  "contacts.csv", "quality.json", "gws_force.json",
+                                   "gws_torque.json", "config.yaml", "meta.json"};
+
+TEST(GraspKind, BarrettWrapsMugInForceClosureAndBreaksAwayWhereProximalLinksAreStopped) {
   // The shipped mug config (seed 000 §4.2): the mug sits toward F1/F2, whose
   // proximal links touch it first; their clutches slip and the distal links
   // close around it. F3 reaches over and touches with its distal link only,
   // so its clutch never slips.
   const std::string out = tempDir("mug");
-  const GraspConfig cfg = loadGraspConfig(kConfig);
-  const GraspOutcome g = runGrasp(cfg, out);
+  const Config cfg = loadConfig(kConfig);
+  const RunOutcome g = runExperiment(cfg, out);
   ASSERT_TRUE(g.ok) << g.reason;
-  const std::set<std::string> links = contactLinks(g);
+  for (const char* f : kGraspFiles) EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const json q = readJson(out + "/quality.json");
+  const std::set<std::string> links = contactLinks(q);
   for (const char* f : {"f1", "f2"}) {
     EXPECT_TRUE(links.count(std::string(f) + "_link2")) << f << " proximal";
     EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
   }
   EXPECT_TRUE(links.count("f3_link3")) << "f3 distal";
   EXPECT_FALSE(links.count("f3_link2")) << "f3 proximal";
-  EXPECT_TRUE(g.final_quality.force_closure) << g.final_quality.degenerate_reason;
-  EXPECT_GT(g.final_quality.epsilon, 0);
-  EXPECT_GT(g.final_quality.volume, 0);
+  EXPECT_TRUE(q["force_closure"].get<bool>()) << q["degenerate_reason"];
+  EXPECT_GT(q["epsilon"].get<double>(), 0);
+  EXPECT_GT(q["volume"].get<double>(), 0);
+
+  // the metrics (summary.csv columns) are the final grasp of quality.json
+  EXPECT_EQ(g.metric("force_closure"), 1);
+  EXPECT_EQ(g.metric("epsilon"), q["epsilon"].get<double>());
+  EXPECT_EQ(g.metric("volume"), q["volume"].get<double>());
+  EXPECT_EQ(g.metric("min_facet_margin"), q["min_facet_margin"].get<double>());
+  EXPECT_EQ(g.metric("num_contacts"), static_cast<double>(q["contacts"].size()));
+  EXPECT_EQ(g.metric("links_in_contact"), static_cast<double>(links.size()));
 
   // breakaway exactly on the fingers whose proximal link was touched before the motor stopped
-  const auto contacts = readCsv((fs::path(out) / "contacts.csv").string());
+  const auto contacts = readCsv(out + "/contacts.csv");
   const auto& c_t = contacts.at("time_s");
   const auto& c_link = contacts.at("link");
+  EXPECT_EQ(contacts.at("fn_N").size(), c_t.size());
   auto firstContact = [&](const std::string& link) {
     for (size_t i = 0; i < c_t.size(); ++i)
       if (c_link[i] == link) return std::stod(c_t[i]);
     return static_cast<double>(INFINITY);
   };
-  for (const auto& c : g.final_status.clutches) {
-    const std::string f = c.follower.substr(0, 2);
-    const size_t a = std::find(g.motor_names.begin(), g.motor_names.end(), f + "_j2") - g.motor_names.begin();
-    ASSERT_LT(a, g.motor_names.size());
-    const MotorStatus& m = g.final_status.motors[a];
-    ASSERT_EQ(m.mode, MotorMode::Stopped) << f;
-    EXPECT_EQ(g.link_names[m.stopped_by_link], f + "_link3") << f;
-    const bool proximal_stopped = firstContact(f + "_link2") < m.stop_time_s;
-    EXPECT_EQ(c.breakaways, proximal_stopped ? 1 : 0) << c.follower;
-    EXPECT_EQ(c.engaged, !proximal_stopped) << c.follower;
+  int breakaways = 0;
+  double first_breakaway = INFINITY;
+  for (const auto& c : q["breakaway"]) {
+    const std::string follower = c["follower"];
+    const std::string f = follower.substr(0, 2);
+    const json& m = motorOf(q, f + "_j2");
+    ASSERT_TRUE(m["stopped"].get<bool>()) << f;
+    EXPECT_EQ(m["stopped_by_link"], f + "_link3") << f;
+    const double stop_time_s = m["stop_time_s"].get<double>();
+    const bool proximal_stopped = firstContact(f + "_link2") < stop_time_s;
+    EXPECT_EQ(c["breakaways"].get<int>(), proximal_stopped ? 1 : 0) << follower;
+    EXPECT_EQ(c["engaged"].get<bool>(), !proximal_stopped) << follower;
     if (proximal_stopped) {
-      EXPECT_GT(c.first_breakaway_s, firstContact(f + "_link2") - cfg.sample_interval_s) << f;
-      EXPECT_LT(c.first_breakaway_s, m.stop_time_s) << f;
+      const double t_b = c["first_breakaway_s"].get<double>();
+      EXPECT_GT(t_b, firstContact(f + "_link2") - cfg.sample_interval_s) << f;
+      EXPECT_LT(t_b, stop_time_s) << f;
+      first_breakaway = std::min(first_breakaway, t_b);
+    } else {
+      EXPECT_TRUE(c["first_breakaway_s"].is_null())  // never slipped: no time (as metric first_breakaway_s)
+          << follower << ": first_breakaway_s = " << c["first_breakaway_s"];
     }
+    breakaways += c["breakaways"].get<int>();
   }
-  EXPECT_EQ(g.final_status.clutches.size(), 3u);
+  EXPECT_EQ(q["breakaway"].size(), 3u);
+  EXPECT_EQ(g.metric("breakaways"), breakaways);
+  EXPECT_EQ(breakaways, 2);  // F1 and F2
+  EXPECT_EQ(g.metric("first_breakaway_s"), first_breakaway);
 
   // F1's proximal contact starts where the closed form says: the sample before
   // the first contact sample is below the onset angle, the first one at or above
   LinkContactSampling sampling;
-  sampling.spacing_m = cfg.spacing_m;
-  sampling.box_sphere_radius_m = cfg.sphere_radius_m;
-  sampling.box_faces = cfg.faces;
+  sampling.spacing_m = cfg.contact_points.spacing_m;
+  sampling.box_sphere_radius_m = cfg.contact_points.sphere_radius_m;
+  sampling.box_faces = cfg.contact_points.faces;
   const HandDescription desc = loadUrdfFile(cfg.hand.urdf);
-  const double q2_onset = proximalContactOnsetQ2(linkContactPoints(desc, "f1_link2", sampling),
-                                                 cfg.object.position_m[1], cfg.object.position_m[2], cfg.object.radius_m);
+  const ObjectConfig& mug = cfg.objects.at(0);
+  const double q2_onset =
+      proximalContactOnsetQ2(linkContactPoints(desc, "f1_link2", sampling), mug.position_m[1], mug.position_m[2], mug.radius_m);
   ASSERT_TRUE(std::isfinite(q2_onset));
-  const auto traj = readCsv((fs::path(out) / "trajectory.csv").string());
+  const auto traj = readCsv(out + "/trajectory.csv");
   const auto& t = traj.at("time_s");
   const auto& q2 = traj.at("f1_j2_q_rad");
   const double t_contact = firstContact("f1_link2");
@@ -157,76 +220,95 @@ TEST(GraspDriver, BarrettWrapsMugInForceClosureAndBreaksAwayWhereProximalLinksAr
   ASSERT_LT(k, t.size());
   EXPECT_LT(std::stod(q2[k - 1]), q2_onset);
   EXPECT_GE(std::stod(q2[k]), q2_onset);
+  // the kind's columns follow the common ones
+  for (const char* c : {"f1_j2_qref_rad", "f1_j2_tau_Nm", "f1_j2_stopped", "f1_j3_engaged"}) EXPECT_TRUE(traj.count(c)) << c;
 
-  for (const char* f : {"trajectory.csv", "grasp.csv", "contacts.csv", "quality.json", "gws_force.json", "gws_torque.json",
-                        "meta.json"})
-    EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
   // quality.json's contacts reproduce its ε
-  const nlohmann::json q = nlohmann::json::parse(readFile((fs::path(out) / "quality.json").string()));
   std::vector<GraspContact> cs;
   for (const auto& c : q["contacts"]) {
     GraspContact kc;
     for (int i = 0; i < 3; ++i) kc.p_O[i] = c["p_O_m"][i], kc.n_O[i] = c["n_O"][i];
     kc.mu = c["mu"];
+    EXPECT_GE(c["fn_N"].get<double>(), 0);
     cs.push_back(kc);
   }
   const GwsResult re = evaluateGrasp(cs, Eigen::Vector3d::Zero(), q["max_radius_m"], q["cone_edges"]);
   EXPECT_NEAR(re.epsilon, q["epsilon"].get<double>(), kEpsilonRecomputeTol);
-  const nlohmann::json fsl = nlohmann::json::parse(readFile((fs::path(out) / "gws_force.json").string()));
+  const json fsl = readJson(out + "/gws_force.json");
   EXPECT_GT(fsl["vertices"].size(), 3u) << fsl["empty_reason"];
   // rubber on glass: the table's 1.0 on every contact
-  for (const auto& c : g.final_contacts) EXPECT_DOUBLE_EQ(c.mu, 1.0);
+  for (const auto& c : q["contacts"]) EXPECT_DOUBLE_EQ(c["mu"].get<double>(), 1.0);
+  const json meta = readJson(out + "/meta.json");
+  EXPECT_EQ(meta["kind"], "grasp");
+  EXPECT_EQ(meta["status"], "ok");
 }
 
-TEST(GraspDriver, CylinderCentredBetweenTheFingersIsTouchedByTheFingertipsFirst) {
+TEST(GraspKind, CylinderCentredBetweenTheFingersIsTouchedByTheFingertipsFirst) {
   // The distal links lead (40° distal offset): every motor stops at a distal
   // contact, no proximal link is obstructed, no clutch slips.
   YAML::Node root = shipped();
-  YAML::Node p;
-  for (double x : {0.0, 0.0, 58.0}) p.push_back(x);
-  root["object"]["position_mm"] = p;
-  const GraspOutcome g = runGrasp(parseGraspConfig(root, kConfig), tempDir("centred"));
+  root["objects"][0]["position_mm"] = std::vector<double>{0.0, 0.0, 58.0};
+  const std::string out = tempDir("centred");
+  const RunOutcome g = run(root, out);
   ASSERT_TRUE(g.ok) << g.reason;
-  const std::set<std::string> links = contactLinks(g);
+  const json q = readJson(out + "/quality.json");
+  const std::set<std::string> links = contactLinks(q);
   for (const char* f : {"f1", "f2", "f3"}) EXPECT_TRUE(links.count(std::string(f) + "_link3")) << f << " distal";
-  for (const auto& c : g.final_status.clutches) EXPECT_EQ(c.breakaways, 0) << c.follower;
-  for (size_t a = 0; a < g.motor_names.size(); ++a) {
-    if (g.motor_names[a] == "f1_spread") continue;
-    const MotorStatus& m = g.final_status.motors[a];
-    EXPECT_EQ(m.mode, MotorMode::Stopped) << g.motor_names[a];
-    ASSERT_GE(m.stopped_by_link, 0) << g.motor_names[a];
-    EXPECT_EQ(g.link_names[m.stopped_by_link], g.motor_names[a].substr(0, 2) + "_link3");
+  for (const auto& c : q["breakaway"]) EXPECT_EQ(c["breakaways"].get<int>(), 0) << c["follower"];
+  EXPECT_EQ(g.metric("breakaways"), 0);
+  EXPECT_TRUE(std::isnan(g.metric("first_breakaway_s")));  // null: no clutch slipped
+  for (const auto& m : q["motors"]) {
+    const std::string joint = m["joint"];
+    if (joint == "f1_spread") continue;
+    EXPECT_TRUE(m["stopped"].get<bool>()) << joint;
+    ASSERT_NE(m["stopped_by_link"], "") << joint;
+    EXPECT_EQ(m["stopped_by_link"], joint.substr(0, 2) + "_link3");
   }
 }
 
-TEST(GraspDriver, ClutchesReengageWhenTheMotionReverses) {
+TEST(GraspKind, ClutchesReengageWhenTheMotionReverses) {
   // the mug: F1 and F2 break away at ≈ 0.56 s; opening at 0.8 s re-engages them
   YAML::Node root = shipped();
-  root["auto_grasp"]["reverse_at_s"] = 0.8;
+  root["grasp"]["auto_grasp"]["reverse_at_s"] = 0.8;
   root["duration_s"] = 1.6;
-  const GraspOutcome g = runGrasp(parseGraspConfig(root, kConfig), tempDir("reverse"));
+  const std::string out = tempDir("reverse");
+  const RunOutcome g = run(root, out);
   ASSERT_TRUE(g.ok) << g.reason;
-  for (const auto& c : g.final_status.clutches) {
-    if (c.follower == "f3_j3") continue;
-    EXPECT_EQ(c.breakaways, 1) << c.follower;
-    EXPECT_EQ(c.reengagements, 1) << c.follower;
-    EXPECT_TRUE(c.engaged) << c.follower;
+  const json q = readJson(out + "/quality.json");
+  ASSERT_EQ(q["breakaway"].size(), 3u);
+  for (const auto& c : q["breakaway"]) {
+    if (c["follower"] == "f3_j3") continue;
+    EXPECT_EQ(c["breakaways"].get<int>(), 1) << c["follower"];
+    EXPECT_EQ(c["reengagements"].get<int>(), 1) << c["follower"];
+    EXPECT_TRUE(c["engaged"].get<bool>()) << c["follower"];
   }
 }
 
-TEST(GraspDriver, BadInputNamesTheKey) {
+TEST(GraspKind, BadInputNamesTheKey) {
   {
     YAML::Node r = shipped();
-    r["materials"]["links_default"] = "unobtainium";
+    r["grasp"]["materials"]["links_default"] = "unobtainium";
     const std::string e = errorOf(r);
-    EXPECT_NE(e.find("materials.links_default"), std::string::npos) << e;
+    EXPECT_NE(e.find("grasp.materials.links_default"), std::string::npos) << e;
     EXPECT_NE(e.find("unobtainium"), std::string::npos) << e;
   }
   {
     YAML::Node r = shipped();
-    r["object"]["material"] = "cheese";
+    r["grasp"]["materials"]["links"]["f1_link3"] = "unobtainium";
     const std::string e = errorOf(r);
-    EXPECT_NE(e.find("object.material"), std::string::npos) << e;
+    EXPECT_NE(e.find("grasp.materials.links.f1_link3: unknown material 'unobtainium'"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r["grasp"]["materials"]["links"]["f9_link3"] = "rubber";
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("grasp.materials.links.f9_link3: no link 'f9_link3'"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r["objects"][0]["material"] = "cheese";
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("objects.0.material"), std::string::npos) << e;
   }
   {
     // a user table with mu < 0
@@ -235,50 +317,123 @@ TEST(GraspDriver, BadInputNamesTheKey) {
     const std::string table = dir + "/neg.yaml";
     std::ofstream(table) << "static_friction:\n  - {a: rubber, b: glass, mu: -0.5}\n";
     YAML::Node r = shipped();
-    r["materials"]["table"] = table;
+    r["grasp"]["materials"]["table"] = table;
     const std::string e = errorOf(r);
-    EXPECT_NE(e.find("materials.table"), std::string::npos) << e;
+    EXPECT_NE(e.find("grasp.materials.table"), std::string::npos) << e;
     EXPECT_NE(e.find("mu"), std::string::npos) << e;
   }
   {
     // the mug sunk into the palm
     YAML::Node r = shipped();
-    YAML::Node p;
-    for (double x : {0.0, 0.0, -20.0}) p.push_back(x);
-    r["object"]["position_mm"] = p;
+    r["objects"][0]["position_mm"] = std::vector<double>{0.0, 0.0, -20.0};
     const std::string e = errorOf(r);
-    EXPECT_NE(e.find("object.position_mm"), std::string::npos) << e;
+    EXPECT_NE(e.find("objects.0.position_mm"), std::string::npos) << e;
     EXPECT_NE(e.find("overlaps"), std::string::npos) << e;
     EXPECT_NE(e.find("palm"), std::string::npos) << e;
   }
   {
     // through F1's proximal link at start
     YAML::Node r = shipped();
-    YAML::Node p;
-    for (double x : {25.0, 85.0, 0.0}) p.push_back(x);
-    r["object"]["position_mm"] = p;
+    r["objects"][0]["position_mm"] = std::vector<double>{25.0, 85.0, 0.0};
     const std::string e = errorOf(r);
-    EXPECT_NE(e.find("object.position_mm"), std::string::npos) << e;
+    EXPECT_NE(e.find("objects.0.position_mm"), std::string::npos) << e;
     EXPECT_NE(e.find("overlaps"), std::string::npos) << e;
   }
   {
     YAML::Node r = shipped();
-    r["object"]["shape"] = "mesh";
+    r["objects"][0]["shape"] = "mesh";
     const std::string e = errorOf(r);
-    EXPECT_NE(e.find("object.shape"), std::string::npos) << e;
+    EXPECT_NE(e.find("objects.0.shape"), std::string::npos) << e;
   }
   {
     YAML::Node r = shipped();
-    r["auto_grasp"]["breakaway_torqe_Nm"] = 1;
+    r["contact_points"]["links"].push_back("f9_link2");
     const std::string e = errorOf(r);
+    EXPECT_NE(e.find("contact_points.links: no link 'f9_link2'"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r["grasp"]["auto_grasp"]["breakaway_torqe_Nm"] = 1;
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("grasp.auto_grasp.breakaway_torqe_Nm"), std::string::npos) << e;
     EXPECT_NE(e.find("breakaway_torque_Nm"), std::string::npos) << e;
   }
   {
     YAML::Node r = shipped();
-    r["auto_grasp"]["velocity_deg_per_s"]["f1_j3"] = 10;
+    r["grasp"]["auto_grasp"]["velocity_deg_per_s"]["f1_j3"] = 10;
     const std::string e = errorOf(r);
-    EXPECT_NE(e.find("auto_grasp.velocity_deg_per_s.f1_j3"), std::string::npos) << e;
+    EXPECT_NE(e.find("grasp.auto_grasp.velocity_deg_per_s.f1_j3"), std::string::npos) << e;
   }
+  {
+    // file:line: key, on the shipped file's text
+    int line = 0;
+    const std::string e =
+        errorOfText(shippedTextWith("    breakaway_torque_Nm: 0.4", "    breakaway_torqe_Nm: 0.4", &line));
+    EXPECT_NE(e.find("barrett_grasp_cylinder.yaml:" + std::to_string(line) +
+                     ": grasp.auto_grasp.breakaway_torqe_Nm: unknown key; did you mean 'breakaway_torque_Nm'"),
+              std::string::npos)
+        << e;
+  }
+}
+
+TEST(GraspKind, SharedSectionsTheKindDoesNotUseAreRefusedNamingTheKind) {
+  {
+    int line = 0;
+    const std::string e = errorOfText(shippedTextWith("integrator:\n", "controller:\n  kind: none\nintegrator:\n", &line));
+    EXPECT_NE(e.find("barrett_grasp_cylinder.yaml:" + std::to_string(line) + ": controller: not used by kind 'grasp'"),
+              std::string::npos)
+        << e;
+  }
+  {
+    YAML::Node r = shipped();
+    YAML::Node c;
+    c["name"] = "tip";
+    c["link"] = "f1_link3";
+    c["point_mm"] = std::vector<double>{0, 0, 0};
+    r["contacts"].push_back(c);
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("contacts: not used by kind 'grasp'"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r.remove("grasp");
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("grasp: required section for kind 'grasp'"), std::string::npos) << e;
+  }
+}
+
+TEST(GraspKind, RunsThroughHandsimRun) {
+  const std::string out = tempDir("cli");
+  const test::CliResult r = test::runCli("run " + kConfig + " --out " + out);
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* f : kGraspFiles) EXPECT_TRUE(fs::exists(fs::path(out) / f)) << f;
+  const json meta = readJson(out + "/meta.json");
+  EXPECT_EQ(meta["kind"], "grasp");
+  EXPECT_EQ(meta["status"], "ok");
+  EXPECT_EQ(meta["metrics"]["force_closure"], 1);
+}
+
+TEST(GraspKind, ConfigYamlAndMetaJsonOfARunReproduceIt) {
+  // the resolved config (DIR/config.yaml, meta.json's "config") is valid input
+  // with absolute paths: run again from elsewhere, the files are byte for byte the same
+  const std::string a = tempDir("rt_a"), b = tempDir("rt_b"), c = tempDir("rt_c");
+  const RunOutcome ref_run = runExperiment(loadConfig(kConfig), a);
+  ASSERT_TRUE(ref_run.ok) << ref_run.reason;
+  const RunOutcome from_yaml = runExperiment(loadConfig(a + "/config.yaml"), b);
+  const RunOutcome from_meta = runExperiment(loadConfig(a + "/meta.json"), c);
+  ASSERT_TRUE(from_yaml.ok) << from_yaml.reason;
+  ASSERT_TRUE(from_meta.ok) << from_meta.reason;
+  for (const char* f : {"trajectory.csv", "grasp.csv", "contacts.csv", "quality.json"}) {
+    const std::string ref = test::slurp(a + "/" + f);
+    ASSERT_FALSE(ref.empty()) << f;
+    EXPECT_TRUE(test::slurp(b + "/" + f) == ref) << f << " from config.yaml";
+    EXPECT_TRUE(test::slurp(c + "/" + f) == ref) << f << " from meta.json";
+  }
+  // config.yaml of a run from config.yaml is that config.yaml (a fixed point); from meta.json
+  // only its number spelling may differ (1.0e-5 -> 1e-05: JSON numbers)
+  EXPECT_TRUE(test::slurp(b + "/config.yaml") == test::slurp(a + "/config.yaml"));
+  EXPECT_EQ(from_yaml.metrics, ref_run.metrics);
+  EXPECT_EQ(from_meta.metrics, ref_run.metrics);
 }
 
 }  // namespace
@@ -290,13 +445,13 @@ namespace {
 // The same 70 x 50 x 120 mm box as `shape: box` and as `shape: mesh` from a file
 // whose origin is a corner (centre of mass at (35, 25, 60) mm in O): placed so
 // both occupy the same space, the grasps must agree, which holds only if the
-// driver takes torques about the true COG (not about O). The fingers close on
+// kind takes torques about the true COG (not about O). The fingers close on
 // the 50 mm sides: a force-closure grasp (ε ≈ 0.24).
 constexpr double kSameGraspEpsilonTol = 1e-6;
 constexpr double kGraspWallTimeLimit_s = 30;
 
 YAML::Node boxObjectConfig(bool as_mesh) {
-  YAML::Node root = YAML::LoadFile(kConfig);
+  YAML::Node root = shipped();
   YAML::Node o;
   o["name"] = "block";
   o["rpy_deg"] = std::vector<double>{0, 90, 0};  // z_O along World x
@@ -314,28 +469,32 @@ YAML::Node boxObjectConfig(bool as_mesh) {
   o["stiffness_N_per_m"] = 20000;
   o["damping_N_s_per_m"] = 20;
   o["fixed"] = true;
-  root["object"] = o;
+  YAML::Node objects(YAML::NodeType::Sequence);
+  objects.push_back(o);
+  root["objects"] = objects;
   root["duration_s"] = 1.5;  // contact at ~0.7 s; the whole run takes ~0.2 s of wall time
   return root;
 }
 
-TEST(GraspDriver, BoxAndTheSameBoxAsAnOffsetMeshGiveTheSameGrasp) {
+TEST(GraspKind, BoxAndTheSameBoxAsAnOffsetMeshGiveTheSameGrasp) {
   const std::string box_dir = tempDir("box"), mesh_dir = tempDir("box_mesh");
-  const GraspOutcome box = runGrasp(parseGraspConfig(boxObjectConfig(false), kConfig), box_dir);
-  const GraspOutcome mesh = runGrasp(parseGraspConfig(boxObjectConfig(true), kConfig), mesh_dir);
+  const RunOutcome box = run(boxObjectConfig(false), box_dir);
+  const RunOutcome mesh = run(boxObjectConfig(true), mesh_dir);
   ASSERT_TRUE(box.ok) << box.reason;
   ASSERT_TRUE(mesh.ok) << mesh.reason;
   EXPECT_LT(box.wall_time_s, kGraspWallTimeLimit_s);
   EXPECT_LT(mesh.wall_time_s, kGraspWallTimeLimit_s);
-  ASSERT_GT(box.final_contacts.size(), 0u);
-  EXPECT_EQ(mesh.final_contacts.size(), box.final_contacts.size());
-  EXPECT_TRUE(box.final_quality.force_closure) << box.final_quality.degenerate_reason;
-  EXPECT_EQ(mesh.final_quality.force_closure, box.final_quality.force_closure);
-  EXPECT_NEAR(mesh.final_quality.epsilon, box.final_quality.epsilon, kSameGraspEpsilonTol);
-  EXPECT_NEAR(mesh.final_quality.volume, box.final_quality.volume, kSameGraspEpsilonTol);
+  const json qb = readJson(box_dir + "/quality.json");
+  const json qm = readJson(mesh_dir + "/quality.json");
+  ASSERT_GT(qb["contacts"].size(), 0u);
+  EXPECT_EQ(qm["contacts"].size(), qb["contacts"].size());
+  EXPECT_EQ(mesh.metric("num_contacts"), box.metric("num_contacts"));
+  EXPECT_TRUE(qb["force_closure"].get<bool>()) << qb["degenerate_reason"];
+  EXPECT_EQ(box.metric("force_closure"), 1);
+  EXPECT_EQ(mesh.metric("force_closure"), box.metric("force_closure"));
+  EXPECT_NEAR(mesh.metric("epsilon"), box.metric("epsilon"), kSameGraspEpsilonTol);
+  EXPECT_NEAR(mesh.metric("volume"), box.metric("volume"), kSameGraspEpsilonTol);
   // quality.json reports the mesh's COG in O (m) and the same torque scale rho
-  const nlohmann::json qb = nlohmann::json::parse(readFile((fs::path(box_dir) / "quality.json").string()));
-  const nlohmann::json qm = nlohmann::json::parse(readFile((fs::path(mesh_dir) / "quality.json").string()));
   const double cog_mm[3] = {35, 25, 60};
   for (int i = 0; i < 3; ++i) EXPECT_NEAR(qm["cog_O_m"][i].get<double>(), cog_mm[i] * 1e-3, 1e-12);
   EXPECT_NEAR(qm["max_radius_m"].get<double>(), qb["max_radius_m"].get<double>(), 1e-12);

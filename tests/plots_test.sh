@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # plots/: the paper and sweep figure scripts on synthetic run/sweep folders written in
 # the formats `handsim run` / `handsim sweep` produce (trajectory.csv, meta.json,
-# summary.csv, sweep.json). Checks: each expected PNG (and PDF) exists and is a valid
+# summary.csv, sweep.json; trajectory and grasp sweeps). Checks: each expected PNG (and PDF) exists and is a valid
 # non-empty file, a second run gives byte-identical files, and bad input (a missing
 # folder, an unknown metric) exits non-zero with a message naming the path.
 # Usage: plots_test.sh [REPO_ROOT]   (PLOTS_TEST_KEEP=DIR keeps the figures)
@@ -143,6 +143,43 @@ with open(os.path.join(sw, "summary.csv"), "w") as f:
             i += 1
 with open(os.path.join(sw, "sweep.json"), "w") as f:
     json.dump({"parameters": params, "mode": "product"}, f)
+
+# A kind-grasp sweep, 4 mug offsets x 3 friction coefficients (summary.csv as `handsim sweep`
+# writes it: ..., status, t_end_s, <grasp metrics>, reason): no force closure at the two
+# smallest offsets, one failed run; and a one-parameter grasp sweep (epsilon vs mu).
+def grasp_sweep(d, params, points, fail_at):
+    os.makedirs(os.path.join(d, "runs"), exist_ok=True)
+    gm = ["force_closure", "epsilon", "volume", "min_facet_margin", "num_contacts", "links_in_contact",
+          "breakaways", "first_breakaway_s"]
+    runs = []
+    with open(os.path.join(d, "summary.csv"), "w") as f:
+        f.write(",".join(["run_index", "run_id"] + params + ["status", "t_end_s"] + gm + ["reason"]) + "\n")
+        for i, (values, y, mu) in enumerate(points):
+            rid = f"{0x9a5e000000000000 + i:016x}"
+            runs.append({"index": i, "id": rid, "values": values})
+            meta = {"run_id": rid, "kind": "grasp", "status": "ok", "t_end_s": 1.5, "reason": "",
+                    "config": {"kind": "grasp", "objects": [{"name": "mug", "shape": "cylinder", "mu": mu}]}}
+            if i == fail_at:
+                meta.update(status="failed", t_end_s=0.4321, reason="cvode: too many convergence failures")
+                row = ["failed", "0.4321"] + ["nan"] * len(gm) + ['"cvode: too many convergence failures"']
+            else:
+                fc = y >= 20
+                eps = 0.012 * (y - 10) * mu if fc else 0.0
+                vol = 0.1 * mu ** 2 * (1 + y / 10)
+                nc = 14 if y == 20 else (10 if fc else 6)
+                row = ["ok", "1.5", str(int(fc)), repr(eps), repr(vol), repr(eps if fc else -0.3 / mu), str(nc),
+                       "5" if fc else "3", "2" if fc else "0", repr(0.7 - y / 100) if fc else "nan", ""]
+            meta["metrics"] = {}
+            os.makedirs(os.path.join(d, "runs", rid), exist_ok=True)
+            with open(os.path.join(d, "runs", rid, "meta.json"), "w") as m:
+                json.dump(meta, m, indent=1)
+            f.write(",".join([str(i), rid] + values + row) + "\n")
+    with open(os.path.join(d, "sweep.json"), "w") as f:
+        json.dump({"mode": "product", "parameters": params, "total_runs": len(runs), "runs": runs}, f, indent=1)
+grasp_sweep(os.path.join(root, "grasp_sweep"), ["objects.0.position_mm.1", "objects.0.mu"],
+            [([str(y), m], y, float(m)) for y in (0, 10, 20, 40) for m in ("0.3", "0.6", "1.0")], fail_at=10)
+grasp_sweep(os.path.join(root, "grasp_sweep_mu"), ["objects.0.mu"],
+            [([m], 20 if m != "0.2" else 0, float(m)) for m in ("0.2", "0.5", "0.8", "1.1")], fail_at=2)
 EOF
 ok "synthetic inputs in $tmp"
 
@@ -159,6 +196,9 @@ generate() {  # output folder
   sweepfig "$tmp/sweep" --out "$o/sweep" --pdf >>"$o.log" 2>&1 || rc=1
   sweepfig "$tmp/sweep" --out "$o/sweep_metric" --x controller.kp --line objects.0.stiffness_N_per_m \
     --metric steady_fn_N >>"$o.log" 2>&1 || rc=1
+  sweepfig "$tmp/grasp_sweep" --out "$o/grasp" --pdf >>"$o.log" 2>&1 || rc=1
+  sweepfig "$tmp/grasp_sweep" --out "$o/grasp_volume" --metric volume >>"$o.log" 2>&1 || rc=1
+  sweepfig "$tmp/grasp_sweep_mu" --out "$o/grasp_mu" >>"$o.log" 2>&1 || rc=1
   return $rc
 }
 
@@ -175,7 +215,10 @@ contact/fig6_contact_force.png contact/fig7_contact_zoom.png
 failed/fig3_joint2.png failed/fig4_joint3.png failed/fig5_cartesian.png
 sweep/sweep_peak_force.png sweep/sweep_heatmap_peak_fn_N.png
 sweep/sweep_peak_force.pdf sweep/sweep_heatmap_peak_fn_N.pdf
-sweep_metric/sweep_peak_force.png sweep_metric/sweep_heatmap_steady_fn_N.png"
+sweep_metric/sweep_peak_force.png sweep_metric/sweep_heatmap_steady_fn_N.png
+grasp/grasp_sweep_epsilon.png grasp/grasp_sweep_epsilon.pdf grasp/sweep_heatmap_epsilon.png
+grasp_volume/grasp_sweep_epsilon.png grasp_volume/sweep_heatmap_volume.png
+grasp_mu/grasp_sweep_epsilon.png"
 png_sig=$(printf '\211PNG\r\n\032\n' | od -An -tx1 | tr -d ' \n')
 for f in $expected; do
   p="$tmp/out1/$f"
@@ -191,6 +234,14 @@ n1=$(cd "$tmp/out1" && find . -type f | sort); n2=$(cd "$tmp/out2" && find . -ty
 [ "$n1" = "$n2" ] && ok "same file set on rerun" || bad "file sets differ between runs"
 grep -q "failed run: 1234abcd00000005" "$tmp/out1.log" && ok "failed sweep run listed" \
   || bad "failed sweep run not listed on stdout"
+grep -q "failed run: 9a5e00000000000a .*convergence failures" "$tmp/out1.log" \
+  && ok "failed grasp sweep run listed with its reason" || bad "failed grasp sweep run not listed on stdout"
+[ ! -e "$tmp/out1/grasp/sweep_peak_force.png" ] && [ ! -e "$tmp/out1/grasp_mu/sweep_peak_force.png" ] \
+  && ok "no peak-force figure for a grasp sweep (no peak_fn_N)" || bad "peak-force figure made without peak_fn_N"
+[ ! -e "$tmp/out1/sweep/grasp_sweep_epsilon.png" ] && ok "no grasp figure for a trajectory sweep" \
+  || bad "grasp figure made for a trajectory sweep"
+cmp -s "$tmp/out1/grasp/grasp_sweep_epsilon.png" "$tmp/out1/grasp_volume/grasp_sweep_epsilon.png" \
+  && ok "grasp figure independent of --metric" || bad "grasp figure depends on --metric"
 
 # ---- bad input -------------------------------------------------------------------
 expect_error() {  # description, expected text in stderr, command...
@@ -206,6 +257,10 @@ expect_error "missing sweep dir" "$tmp/no_such_sweep" sweepfig "$tmp/no_such_swe
 mkdir -p "$tmp/empty_run"
 expect_error "run dir without trajectory" "trajectory.csv" paper --contact "$tmp/empty_run" --out "$tmp/x"
 expect_error "unknown metric" "no_such_metric" sweepfig "$tmp/sweep" --metric no_such_metric --out "$tmp/x"
+expect_error "trajectory metric on a grasp sweep" "no metric column 'peak_fn_N'" \
+  sweepfig "$tmp/grasp_sweep" --metric peak_fn_N --out "$tmp/x"
+expect_error "metric list in the message" "epsilon, volume" sweepfig "$tmp/grasp_sweep" --metric peak_fn_N --out "$tmp/x"
+expect_error "missing grasp summary names the path" "$tmp/empty_run" sweepfig "$tmp/empty_run" --out "$tmp/x"
 expect_error "unknown --x" "controller.nope" sweepfig "$tmp/sweep" --x controller.nope --out "$tmp/x"
 expect_error "contact figure on a run without contacts" "_fn_N" paper --joint "$tmp/barrett" --contact "$tmp/barrett" --out "$tmp/x"
 [ ! -e "$tmp/x" ] && ok "no output written on bad input" || bad "output written despite bad input"

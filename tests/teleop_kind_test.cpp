@@ -1,9 +1,9 @@
-// `handsim teleop` (experiments/teleop_driver.h): the shipped example replays
-// (shortened), its columns are present, the reached fingertips track the mapped
-// targets, out-of-range human frames are flagged (never NaN), and bad config
-// keys or recordings give file:line:key errors.
-#include "experiments/teleop_driver.h"
-
+// Kind `teleop` (experiments/kinds/teleop.h) through the experiment engine
+// (runExperiment, `handsim run`): the shipped example replays (shortened), its
+// columns are in trajectory.csv, the reached fingertips track the mapped
+// targets, an object stops the fingers and feeds back force, out-of-range human
+// frames are flagged (never NaN), the resolved config reproduces the run, and
+// bad config keys or recordings give file:line:key errors.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,14 +15,17 @@
 #include <sstream>
 
 #include "contact/convex_mesh.h"
-#include "experiments_test_util.h"
+#include "experiments/config.h"
+#include "experiments/human_recording.h"
+#include "experiments/runner.h"
+#include "tests/experiments_test_util.h"
 
 namespace fs = std::filesystem;
 
 namespace handsim {
 namespace {
 
-const std::string kConfig = std::string(HANDSIM_SOURCE_DIR) + "/experiments/configs/teleop_example.yaml";
+const std::string kConfig = test::shippedConfig("teleop_example.yaml");
 
 // Tracking bound, derived from the error dynamics. The controller's model is the
 // plant and nothing saturates, so each actuated DOF obeys ë + Kd ė + Kp e = 0
@@ -69,58 +72,84 @@ Csv readCsv(const std::string& path) {
 }
 
 std::string tempDir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("handsim_teleop_test_" + name);
+  const fs::path p = fs::temp_directory_path() / ("handsim_teleop_kind_test_" + name);
   fs::remove_all(p);
   return p.string();
 }
 
 YAML::Node shortened(double duration_s) {
-  YAML::Node root = YAML::LoadFile(kConfig);
+  YAML::Node root = readConfigYaml(kConfig);
   root["duration_s"] = duration_s;
   return root;
 }
+
+RunOutcome run(const YAML::Node& root, const std::string& out_dir) { return runExperiment(parseConfig(root, kConfig), out_dir); }
 
 std::string errorOf(const std::string& yaml_text, const std::string& name) {
   const std::string path = (fs::path(HANDSIM_SOURCE_DIR) / "experiments/configs" / (name + ".yaml")).string();
   // parse from text as if the file lived next to the shipped example (relative paths resolve the same)
   try {
-    const TeleopConfig c = parseTeleopConfig(YAML::Load(yaml_text), path);
-    runTeleop(c, tempDir(name));
+    runExperiment(parseConfig(YAML::Load(yaml_text), path), tempDir(name));
   } catch (const ConfigError& e) {
     return e.what();
   }
   return "no error";
 }
 
-TEST(TeleopDriver, ExampleTracksTheMappedTargets) {
+// An object in the way of the fingers, touched through contact_points.
+YAML::Node withObject(YAML::Node root, const YAML::Node& object, const std::vector<std::string>& links) {
+  YAML::Node objects(YAML::NodeType::Sequence);
+  objects.push_back(object);
+  root["objects"] = objects;
+  root["contact_points"]["links"] = links;
+  return root;
+}
+
+TEST(TeleopKind, ExampleTracksTheMappedTargets) {
   const std::string out = tempDir("example");
-  const TeleopConfig cfg = parseTeleopConfig(shortened(2.0), kConfig);
-  const TeleopOutcome oc = runTeleop(cfg, out);
+  const RunOutcome oc = run(shortened(2.0), out);
   ASSERT_TRUE(oc.ok) << oc.reason;
   EXPECT_NEAR(oc.t_end_s, 2.0, 1e-9);
-  EXPECT_LE(oc.max_joint_error_rad, kJointTrackTol_rad);
-  EXPECT_LE(oc.max_tip_error_at_frames_m, kTipTrackTol_m);
+  EXPECT_LE(oc.metric("max_joint_error_rad"), kJointTrackTol_rad);
+  EXPECT_LE(oc.metric("max_tip_error_at_via_points_m"), kTipTrackTol_m);
+  EXPECT_LE(oc.metric("rms_tip_error_at_via_points_m"), oc.metric("max_tip_error_at_via_points_m"));
+  // 0..2 s of a 50 Hz recording: 101 frames; every 5th and the last are via points
+  EXPECT_EQ(oc.metric("frames"), 101);
+  EXPECT_EQ(oc.metric("via_points"), 21);
   ASSERT_TRUE(fs::exists(fs::path(out) / "meta.json"));
-  const Csv csv = readCsv((fs::path(out) / "teleop.csv").string());
-  for (const char* c : {"time_s", "spread_cmd_rad", "spread_rad", "spread_motor_cmd_rad", "spread_motor_rad"})
-    EXPECT_GE(csv.col(c), 0) << c;
+  EXPECT_FALSE(fs::exists(fs::path(out) / "teleop.csv"));
+  const Csv csv = readCsv(out + "/trajectory.csv");
+  // the common columns first, then the kind's
+  EXPECT_EQ(csv.col("time_s"), 0);
+  for (const char* c : {"f1_spread_q_rad", "f1_j2_q_rad", "f3_j3_qdot_rad_per_s"}) EXPECT_GE(csv.col(c), 0) << c;
+  for (const char* c : {"frame", "spread_cmd_rad", "spread_rad", "spread_motor_cmd_rad", "spread_motor_rad", "num_saturated"})
+    EXPECT_GT(csv.col(c), csv.col("f3_j3_qdot_rad_per_s")) << c;
   for (const std::string f : {"f1", "f2", "f3"})
     for (const std::string c : {"_proximal_cmd_rad", "_proximal_rad", "_distal_cmd_rad", "_distal_rad", "_motor_cmd_rad",
                                 "_motor_rad", "_human_x_H_m", "_target_z_H_m", "_cmd_y_H_m", "_tip_x_H_m",
                                 "_feedback_force_N", "_human_out_of_range", "_flagged"})
       EXPECT_GE(csv.col(f + c), 0) << f + c;
-  ASSERT_EQ(static_cast<int>(csv.rows.size()), oc.samples);
+  const auto meta = nlohmann::json::parse(test::slurp(out + "/meta.json"));
+  EXPECT_EQ(meta["kind"], "teleop");
+  ASSERT_EQ(static_cast<int>(csv.rows.size()), meta["samples"].get<int>());
   // every sample: reached tip vs the reference's FK (the commanded tip), and the coupling θF3 = θF2/3
-  double worst_tip = 0, worst_coupling = 0;
-  for (const auto& r : csv.rows)
+  double worst_tip = 0, worst_coupling = 0, max_force = 0;
+  for (const auto& r : csv.rows) {
     for (const std::string f : {"f1", "f2", "f3"}) {
       for (const char* x : {"x", "y", "z"})
         worst_tip = std::max(worst_tip, std::abs(r[csv.col(f + "_tip_" + x + "_H_m")] - r[csv.col(f + "_cmd_" + x + "_H_m")]));
       worst_coupling = std::max(worst_coupling, std::abs(r[csv.col(f + "_distal_rad")] - r[csv.col(f + "_proximal_rad")] / 3));
       EXPECT_TRUE(std::isfinite(r[csv.col(f + "_feedback_force_N")]));
+      max_force = std::max(max_force, std::abs(r[csv.col(f + "_feedback_force_N")]));
+      // the kind's reached joints are the common columns
+      EXPECT_EQ(r[csv.col(f + "_proximal_rad")], r[csv.col(f + "_j2_q_rad")]) << f;
+      EXPECT_EQ(r[csv.col(f + "_distal_rad")], r[csv.col(f + "_j3_q_rad")]) << f;
     }
+    EXPECT_EQ(r[csv.col("spread_rad")], r[csv.col("f1_spread_q_rad")]);
+  }
   EXPECT_LE(worst_tip, kTipTrackTol_m);
   EXPECT_LE(worst_coupling, 1e-8);
+  EXPECT_EQ(oc.metric("max_feedback_force_N"), max_force);
   // the hand closes: F1's proximal joint moves by more than 30° over the first 2 s
   double qmax = 0;
   for (const auto& r : csv.rows) qmax = std::max(qmax, r[csv.col("f1_proximal_rad")]);
@@ -132,17 +161,22 @@ TEST(TeleopDriver, ExampleTracksTheMappedTargets) {
   EXPECT_TRUE(fs::exists(fs::path(out) / "teleop_joints.png"));
 }
 
-TEST(TeleopDriver, ObjectStopsTheFingersAndFeedsBackForce) {
+TEST(TeleopKind, ObjectStopsTheFingersAndFeedsBackForce) {
   // a fixed sphere (r = 30 mm) above the palm, in the way of the closing fingertips
-  YAML::Node root = shortened(2.0);
-  root["object"]["shape"] = "sphere";
-  root["object"]["position_mm"] = std::vector<double>{0, 0, 110};
-  root["object"]["radius_mm"] = 30;
-  root["object"]["contact_links"] = std::vector<std::string>{"f1_link3", "f2_link3", "f3_link3"};
+  // (Ke 2e4 N/m, Be 20 N s/m, mu 0.5: the old teleop object defaults, now given)
+  YAML::Node o;
+  o["name"] = "ball";
+  o["shape"] = "sphere";
+  o["position_mm"] = std::vector<double>{0, 0, 110};
+  o["radius_mm"] = 30;
+  o["stiffness_N_per_m"] = 20000;
+  o["damping_N_s_per_m"] = 20;
+  o["mu"] = 0.5;
+  const YAML::Node root = withObject(shortened(2.0), o, {"f1_link3", "f2_link3", "f3_link3"});
   const std::string out = tempDir("object");
-  const TeleopOutcome oc = runTeleop(parseTeleopConfig(root, kConfig), out);
+  const RunOutcome oc = run(root, out);
   ASSERT_TRUE(oc.ok) << oc.reason;
-  const Csv csv = readCsv((fs::path(out) / "teleop.csv").string());
+  const Csv csv = readCsv(out + "/trajectory.csv");
   double lag = 0;
   for (const auto& r : csv.rows) {
     lag = std::max(lag, r[csv.col("f1_proximal_cmd_rad")] - r[csv.col("f1_proximal_rad")]);
@@ -153,9 +187,11 @@ TEST(TeleopDriver, ObjectStopsTheFingersAndFeedsBackForce) {
   // free hand's transmission torque only carries the distal link's weight (F < 0 here)
   EXPECT_GT(lag, 10 * M_PI / 180);
   EXPECT_GT(csv.rows.back()[csv.col("f1_feedback_force_N")], 0.3);
+  EXPECT_GT(oc.metric("max_feedback_force_N"), 0.3);
+  EXPECT_GT(oc.metric("max_joint_error_rad"), 10 * M_PI / 180);
 }
 
-TEST(TeleopDriver, OutOfRangeFramesAreFlaggedNeverNaN) {
+TEST(TeleopKind, OutOfRangeFramesAreFlaggedNeverNaN) {
   const std::string dir = tempDir("range_rec");
   fs::create_directories(dir);
   const std::string rec = dir + "/rec.csv";
@@ -171,15 +207,17 @@ TEST(TeleopDriver, OutOfRangeFramesAreFlaggedNeverNaN) {
       o << "\n";
     }
   }
-  YAML::Node root = YAML::LoadFile(kConfig);
-  root["recording"] = rec;
+  YAML::Node root = readConfigYaml(kConfig);
+  root["teleop"]["recording"] = rec;
   root["sample_interval_s"] = 0.1;
-  root["reference"]["frame_stride"] = 1;
+  root["teleop"]["frame_stride"] = 1;
   const std::string out = tempDir("range");
-  const TeleopOutcome oc = runTeleop(parseTeleopConfig(root, kConfig), out);
+  const RunOutcome oc = run(root, out);
   ASSERT_TRUE(oc.ok) << oc.reason;
-  EXPECT_GE(oc.flagged_frames, 1);
-  const Csv csv = readCsv((fs::path(out) / "teleop.csv").string());
+  EXPECT_GE(oc.metric("flagged_frames"), 1);
+  EXPECT_EQ(oc.metric("frames"), 3);
+  EXPECT_EQ(oc.metric("via_points"), 3);
+  const Csv csv = readCsv(out + "/trajectory.csv");
   ASSERT_EQ(csv.rows.size(), 3u);
   EXPECT_EQ(csv.rows[0][csv.col("f1_human_out_of_range")], 0);
   EXPECT_EQ(csv.rows[1][csv.col("f1_human_out_of_range")], 1);
@@ -187,32 +225,58 @@ TEST(TeleopDriver, OutOfRangeFramesAreFlaggedNeverNaN) {
   EXPECT_EQ(csv.rows[2][csv.col("f1_human_out_of_range")], 0);
   for (const auto& r : csv.rows)
     for (double v : r) EXPECT_TRUE(std::isfinite(v));
-  const auto meta = nlohmann::json::parse(test::slurp((fs::path(out) / "meta.json").string()));
+  for (const auto& [name, v] : oc.metrics.items()) EXPECT_TRUE(v.is_number()) << name;
+  const auto meta = nlohmann::json::parse(test::slurp(out + "/meta.json"));
   ASSERT_FALSE(meta["flag_messages"].empty());
   EXPECT_NE(meta["flag_messages"][0].get<std::string>().find("index.proximal"), std::string::npos)
       << meta["flag_messages"][0];
 }
 
-TEST(TeleopDriver, BadConfigNamesFileLineAndKey) {
+TEST(TeleopKind, BadConfigNamesFileLineAndKey) {
   const std::string base =
-      "hand:\n  urdf: ../../model/hands/barrett_bh8.urdf\nrecording: ../data/human_grasp_example.csv\n";
-  std::string e = errorOf(base + "mapping:\n  projektion: exact\n", "bad_key");
-  EXPECT_NE(e.find("bad_key.yaml:5: mapping.projektion: unknown key; did you mean 'projection'"), std::string::npos) << e;
-  e = errorOf(base + "mapping:\n  projection: ellipse\n", "bad_projection");
-  EXPECT_NE(e.find("bad_projection.yaml:5: mapping.projection"), std::string::npos) << e;
+      "kind: teleop\nhand:\n  urdf: ../../model/hands/barrett_bh8.urdf\nteleop:\n  recording: ../data/human_grasp_example.csv\n";
+  std::string e = errorOf(base + "  mapping:\n    projektion: exact\n", "bad_key");
+  EXPECT_NE(e.find("bad_key.yaml:7: teleop.mapping.projektion: unknown key; did you mean 'projection'"), std::string::npos)
+      << e;
+  e = errorOf(base + "  mapping:\n    projection: ellipse\n", "bad_projection");
+  EXPECT_NE(e.find("bad_projection.yaml:7: teleop.mapping.projection"), std::string::npos) << e;
   e = errorOf(base + "controller:\n  omega_n_rad_per_s: -3\n", "bad_gain");
-  EXPECT_NE(e.find("bad_gain.yaml:5: controller.omega_n_rad_per_s: must be > 0"), std::string::npos) << e;
-  e = errorOf("hand:\n  urdf: ../../model/hands/barrett_bh8.urdf\n", "no_rec");
-  EXPECT_NE(e.find("no_rec.yaml:1: recording: required"), std::string::npos) << e;
-  e = errorOf("hand:\n  urdf: ../../model/hands/planar_finger.urdf\nrecording: ../data/human_grasp_example.csv\n",
+  EXPECT_NE(e.find("bad_gain.yaml:7: controller.omega_n_rad_per_s: must be > 0"), std::string::npos) << e;
+  e = errorOf(base + "controller:\n  effort_limit: values\n  effort_limit_Nm: 1\n", "bad_limit");
+  EXPECT_NE(e.find("bad_limit.yaml:8: controller.effort_limit_Nm: not used by kind 'teleop'"), std::string::npos) << e;
+  e = errorOf("kind: teleop\nhand:\n  urdf: ../../model/hands/barrett_bh8.urdf\nteleop:\n  frame_stride: 2\n", "no_rec");
+  EXPECT_NE(e.find("no_rec.yaml:5: teleop.recording: required"), std::string::npos) << e;
+  e = errorOf("kind: teleop\nhand:\n  urdf: ../../model/hands/barrett_bh8.urdf\n", "no_section");
+  EXPECT_NE(e.find("no_section.yaml: teleop: required section for kind 'teleop'"), std::string::npos) << e;
+  e = errorOf("kind: teleop\nhand:\n  urdf: ../../model/hands/planar_finger.urdf\nteleop:\n"
+              "  recording: ../data/human_grasp_example.csv\n",
               "planar");
   EXPECT_NE(e.find("hand.urdf: expected the coupled BarrettHand"), std::string::npos) << e;
-  e = errorOf("hand:\n  urdf: ../../model/hands/barrett_bh8.urdf\n  coupled: false\nrecording: ../data/human_grasp_example.csv\n",
+  e = errorOf("kind: teleop\nhand:\n  urdf: ../../model/hands/barrett_bh8.urdf\n  coupled: false\nteleop:\n"
+              "  recording: ../data/human_grasp_example.csv\n",
               "uncoupled");
-  EXPECT_NE(e.find("uncoupled.yaml:3: hand.coupled: teleop drives the coupled BarrettHand"), std::string::npos) << e;
+  EXPECT_NE(e.find("uncoupled.yaml:4: hand.coupled: kind teleop drives the coupled BarrettHand"), std::string::npos) << e;
 }
 
-TEST(TeleopDriver, BadRecordingNamesLineAndColumn) {
+TEST(TeleopKind, SharedKeysTheKindDoesNotUseAreRefusedNamingTheKind) {
+  const std::string base =
+      "kind: teleop\nhand:\n  urdf: ../../model/hands/barrett_bh8.urdf\nteleop:\n  recording: ../data/human_grasp_example.csv\n";
+  std::string e = errorOf(base + "controller:\n  omega_n_rad_per_s: 40\n  targets_deg: {f1_j2: 30}\n", "targets");
+  EXPECT_NE(e.find("targets.yaml:8: controller.targets_deg: not used by kind 'teleop'"), std::string::npos) << e;
+  e = errorOf(base + "controller:\n  omega_n_rad_per_s: 40\n  reference: quintic\n", "reference");
+  EXPECT_NE(e.find("reference.yaml:8: controller.reference: not used by kind 'teleop'"), std::string::npos) << e;
+  e = errorOf(base + "initial:\n  q_deg: {f1_j2: 10}\n", "initial");
+  EXPECT_NE(e.find("initial.yaml:6: initial: not used by kind 'teleop'"), std::string::npos) << e;
+  e = errorOf(base + "grasp:\n  cone_edges: 8\n", "other_kind");
+  EXPECT_NE(e.find("other_kind.yaml:6: grasp: not used by kind 'teleop'"), std::string::npos) << e;
+  // the resolved config does not record the defaults of keys the kind does not use
+  const Config cfg = loadConfig(kConfig);
+  for (const char* k : {"reference", "time_constant_s", "move_time_s", "targets_deg", "target_mm", "mismatch",
+                        "effort_limit_Nm"})
+    EXPECT_FALSE(cfg.record["controller"][k]) << k;
+}
+
+TEST(TeleopKind, BadRecordingNamesLineAndColumn) {
   const std::string dir = tempDir("bad_rec");
   fs::create_directories(dir);
   std::ostringstream hdr;
@@ -237,30 +301,84 @@ TEST(TeleopDriver, BadRecordingNamesLineAndColumn) {
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("b.csv:1: thumb_proximal_deg: missing column"), std::string::npos) << e.what();
   }
-}
-
-TEST(TeleopDriver, MeshObjectIsParsedByTheSharedObjectParser) {
-  // shape: mesh with a file relative to the config; the teleop defaults (Ke 2e4, mu 0.5) stay
-  YAML::Node root = YAML::LoadFile(kConfig);
-  root["object"]["shape"] = "mesh";
-  root["object"]["mesh_file"] = "../data/meshes/box_70x50x120_corner.obj";
-  root["object"]["contact_links"] = std::vector<std::string>{"f1_link3"};
-  const TeleopConfig cfg = parseTeleopConfig(root, kConfig);
-  ASSERT_TRUE(cfg.object);
-  EXPECT_EQ(cfg.object->object.shape, "mesh");
-  ASSERT_TRUE(cfg.object->object.mesh);
-  EXPECT_EQ(cfg.object->object.mesh->vertices_O.size(), 8u);
-  EXPECT_DOUBLE_EQ(cfg.object->object.mu, 0.5);
-  EXPECT_DOUBLE_EQ(cfg.object->object.stiffness_N_per_m, 2e4);
-  EXPECT_EQ(cfg.object->contact_links, std::vector<std::string>{"f1_link3"});
-  root["object"]["mesh_file"] = std::string(HANDSIM_TEST_DATA_DIR) + "/meshes/coplanar.obj";
+  // through the config: the run is refused with the same message
+  YAML::Node root = readConfigYaml(kConfig);
+  root["teleop"]["recording"] = dir + "/a.csv";
   try {
-    parseTeleopConfig(root, kConfig);
+    run(root, tempDir("bad_rec_run"));
     ADD_FAILURE() << "no error";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("object.mesh_file: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("a.csv:2: " + humanFrameColumns()[5] + ": expected a finite number"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+TEST(TeleopKind, MeshObjectIsParsedByTheSharedObjectParser) {
+  // shape: mesh with a file relative to the config; the shared objects defaults
+  // (Ke 1e5 N/m, mu 0: experiments/object_config.h) apply to every kind
+  YAML::Node o;
+  o["name"] = "block";
+  o["shape"] = "mesh";
+  o["mesh_file"] = "../data/meshes/box_70x50x120_corner.obj";
+  YAML::Node root = withObject(readConfigYaml(kConfig), o, {"f1_link3"});
+  const Config cfg = parseConfig(root, kConfig);
+  ASSERT_EQ(cfg.objects.size(), 1u);
+  EXPECT_EQ(cfg.objects[0].shape, "mesh");
+  ASSERT_TRUE(cfg.objects[0].mesh);
+  EXPECT_EQ(cfg.objects[0].mesh->vertices_O.size(), 8u);
+  EXPECT_DOUBLE_EQ(cfg.objects[0].mu, 0);
+  EXPECT_DOUBLE_EQ(cfg.objects[0].stiffness_N_per_m, 1e5);
+  EXPECT_EQ(cfg.contact_points.links, std::vector<std::string>{"f1_link3"});
+  root["objects"][0]["mesh_file"] = std::string(HANDSIM_TEST_DATA_DIR) + "/meshes/coplanar.obj";
+  try {
+    parseConfig(root, kConfig);
+    ADD_FAILURE() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("objects.0.mesh_file: "), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("coplanar"), std::string::npos) << e.what();
   }
+}
+
+TEST(TeleopKind, RunsThroughHandsimRun) {
+  // the shipped example, shortened: written with absolute paths next to the output
+  YAML::Node root = shortened(1.0);
+  root["hand"]["urdf"] = test::urdf("barrett_bh8.urdf");
+  root["teleop"]["recording"] = std::string(HANDSIM_SOURCE_DIR) + "/experiments/data/human_grasp_example.csv";
+  const std::string dir = tempDir("cli");
+  std::ostringstream text;
+  text << root;
+  const std::string cfg = test::writeText(dir + "/teleop_short.yaml", text.str() + "\n");
+  const test::CliResult r = test::runCli("run " + cfg + " --out " + dir + "/out");
+  ASSERT_EQ(r.status, 0) << r.out;
+  for (const char* f : {"trajectory.csv", "config.yaml", "meta.json"})
+    EXPECT_TRUE(fs::exists(fs::path(dir) / "out" / f)) << f;
+  const auto meta = nlohmann::json::parse(test::slurp(dir + "/out/meta.json"));
+  EXPECT_EQ(meta["kind"], "teleop");
+  EXPECT_EQ(meta["status"], "ok");
+  EXPECT_NEAR(meta["t_end_s"].get<double>(), 1.0, 1e-9);
+  EXPECT_LE(meta["metrics"]["max_joint_error_rad"].get<double>(), kJointTrackTol_rad);
+}
+
+TEST(TeleopKind, ConfigYamlAndMetaJsonOfARunReproduceIt) {
+  const std::string a = tempDir("rt_a"), b = tempDir("rt_b"), c = tempDir("rt_c");
+  const RunOutcome ref_run = run(shortened(1.0), a);
+  ASSERT_TRUE(ref_run.ok) << ref_run.reason;
+  const RunOutcome from_yaml = runExperiment(loadConfig(a + "/config.yaml"), b);
+  const RunOutcome from_meta = runExperiment(loadConfig(a + "/meta.json"), c);
+  ASSERT_TRUE(from_yaml.ok) << from_yaml.reason;
+  ASSERT_TRUE(from_meta.ok) << from_meta.reason;
+  for (const char* f : {"trajectory.csv"}) {
+    const std::string ref = test::slurp(a + "/" + f);
+    ASSERT_FALSE(ref.empty()) << f;
+    EXPECT_TRUE(test::slurp(b + "/" + f) == ref) << f << " from config.yaml";
+    EXPECT_TRUE(test::slurp(c + "/" + f) == ref) << f << " from meta.json";
+  }
+  // config.yaml of a run from config.yaml is that config.yaml (a fixed point); from meta.json
+  // only its number spelling may differ (1.0e-5 -> 1e-05: JSON numbers)
+  EXPECT_TRUE(test::slurp(b + "/config.yaml") == test::slurp(a + "/config.yaml"));
+  EXPECT_EQ(from_yaml.metrics, ref_run.metrics);
+  EXPECT_EQ(from_meta.metrics, ref_run.metrics);
 }
 
 }  // namespace

@@ -11,7 +11,7 @@
 namespace handsim {
 
 void configFail(const Config& cfg, const std::string& key, const std::string& what) {
-  throw ConfigError(cfg.source + ": " + key + ": " + what);
+  throw ConfigError(locatedMessage(cfg, key, what));
 }
 
 std::shared_ptr<const HandDescription> handDescription(const Config& cfg) {

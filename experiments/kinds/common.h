@@ -14,7 +14,7 @@
 
 namespace handsim {
 
-/// Throws ConfigError "source: key: what".
+/// Throws ConfigError "source:line: key: what" (the line of key in the file, when it is there).
 [[noreturn]] void configFail(const Config& cfg, const std::string& key, const std::string& what);
 
 /// The parsed URDF of hand.urdf, shared read-only by all runs of a process.

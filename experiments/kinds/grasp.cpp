@@ -288,6 +288,8 @@ ordered_json polytopeJson(const Polytope3& p, const std::string& what) {
 }
 
 ordered_json numberOrNull(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
+// auto-grasp times: < 0 means "never happened"
+ordered_json timeOrNull(double t_s) { return t_s >= 0 && std::isfinite(t_s) ? ordered_json(t_s) : ordered_json(nullptr); }
 
 // quality.json: the final grasp, its contacts, clutches and motors.
 ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsResult& q) {
@@ -317,12 +319,12 @@ ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsRe
   ordered_json bj = ordered_json::array();
   for (const auto& b : st.clutches)
     bj.push_back({{"follower", b.follower}, {"engaged", b.engaged}, {"breakaways", b.breakaways},
-                  {"first_breakaway_s", numberOrNull(b.first_breakaway_s)}, {"reengagements", b.reengagements}});
+                  {"first_breakaway_s", timeOrNull(b.first_breakaway_s)}, {"reengagements", b.reengagements}});
   qj["breakaway"] = bj;
   ordered_json mj = ordered_json::array();
   for (size_t a = 0; a < st.motors.size(); ++a) {
     const MotorStatus& m = st.motors[a];
-    mj.push_back({{"joint", run.motors[a]}, {"stopped", m.mode == MotorMode::Stopped}, {"stop_time_s", numberOrNull(m.stop_time_s)},
+    mj.push_back({{"joint", run.motors[a]}, {"stopped", m.mode == MotorMode::Stopped}, {"stop_time_s", timeOrNull(m.stop_time_s)},
                   {"stopped_by_link", m.stopped_by_link >= 0 ? run.link_names[m.stopped_by_link] : ""}});
   }
   qj["motors"] = mj;

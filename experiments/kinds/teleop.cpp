@@ -151,7 +151,6 @@ JointGains teleopGains(const Config& cfg) {
 std::unique_ptr<TeleopRun> buildRun(const Config& cfg) {
   auto run = std::make_unique<TeleopRun>();
   run->tc = &cfg.ownAs<TeleopConfig>();
-  if (!cfg.hand.coupled) configFail(cfg, "hand.coupled", "kind teleop drives the coupled BarrettHand: must be true");
   mapRecording(cfg, *run);
   const auto desc = handDescription(cfg);
   const ModelOptions mo = modelOptions(cfg.hand);
@@ -291,6 +290,9 @@ class TeleopKind : public ExperimentKind {
     auto c = std::make_shared<TeleopConfig>();
     record = teleopSection().parse(r, section, "teleop", *c);
     return c;
+  }
+  void check(const ConfigReader& r, const YAML::Node& root, const Config& cfg) const override {
+    if (!cfg.hand.coupled) r.fail(root["hand"]["coupled"], "hand.coupled", "kind teleop drives the coupled BarrettHand: must be true");
   }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
   std::string plotCommand(const std::string& dir) const override { return "teleop_figures.py " + dir; }

@@ -80,6 +80,7 @@ struct TrajectoryRun : ExperimentRun {
   SimTK::State s0;
   std::unique_ptr<MetricsAccumulator> metrics;
   std::vector<double> err, qa, tip_err, fn;
+  std::vector<long> saturated_samples;    // per actuated joint: samples at its torque limit
 
   const HandModel& model() const override { return *plant; }
   SimTK::State& state() override { return s0; }
@@ -113,18 +114,15 @@ HandController* addCartesianController(const Config& cfg, TrajectoryRun& run, co
   const StationTask task = fingertipTask(model, k.target->link);
   if (k.kind == "task_space") {
     TaskSpaceGains g;
-    std::vector<double> kp, kd;  // SHIM until control/ per-axis gains land
-    taskGains(cfg, kp, kd);
-    g.kp_per_s2 = kp.front();
-    g.kd_per_s = kd.front();
+    taskGains(cfg, g.kp_per_s2, g.kd_per_s);
     g.null_damping_Nms = k.null_space_damping_Nms;
     return &addTaskSpaceComputedTorque(model, task, path, g, copt);
   }
   if (k.stiffness_N_per_m.empty() || k.damping_N_s_per_m.empty())
     configFail(cfg, "controller", "kind jacobian_transpose: give stiffness_N_per_m and damping_N_s_per_m (per task axis)");
   JacobianTransposeGains g;
-  g.stiffness_N_per_m = k.stiffness_N_per_m.front();  // SHIM
-  g.damping_Ns_per_m = k.damping_N_s_per_m.front();
+  g.stiffness_N_per_m = k.stiffness_N_per_m;
+  g.damping_Ns_per_m = k.damping_N_s_per_m;
   g.joint_damping_Nms = k.joint_damping_Nms;
   return &addJacobianTransposePd(model, task, path, g, copt);
 }
@@ -273,6 +271,8 @@ void TrajectoryRun::sample(const SimTK::State& s, double* row) {
     for (int a = 0; a < na; ++a) row[c++] = cs.tau[a];
     row[c++] = cs.numSaturated();
     saturated = cs.numSaturated() > 0;
+    saturated_samples.resize(na, 0);
+    for (int a = 0; a < na && a < static_cast<int>(cs.saturated.size()); ++a) saturated_samples[a] += cs.saturated[a] ? 1 : 0;
     for (int a = 0; a < na; ++a) {
       qa.push_back(cs.q[a]);
       if (cs.q_des.size() == na) err.push_back(cs.q_des[a] - cs.q[a]);
@@ -303,9 +303,11 @@ void TrajectoryRun::finish(const SimTK::State*, RunResults& out) {
   for (size_t i = 0; i < names.size(); ++i)
     out.metrics[names[i]] = std::isfinite(values[i]) ? nlohmann::ordered_json(values[i]) : nlohmann::ordered_json(nullptr);
   if (controller) {
+    // samples with the joint at its torque limit (the integrator's own evaluations are not counted:
+    // they differ between integrators and are not part of the trajectory)
     nlohmann::ordered_json sat;
-    for (size_t a = 0; a < actuated.size(); ++a) sat[actuated[a]] = controller->saturationEvents()[a];
-    out.meta["saturation_events"] = sat;
+    for (size_t a = 0; a < actuated.size(); ++a) sat[actuated[a]] = a < saturated_samples.size() ? saturated_samples[a] : 0;
+    out.meta["saturated_samples_by_joint"] = sat;
   }
 }
 
