@@ -8,6 +8,10 @@
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
+
+#include "experiments/config.h"
+#include "experiments/runner.h"
 
 namespace handsim::test {
 
@@ -49,6 +53,27 @@ inline CliResult runCli(const std::string& args, const std::string& env = "") {
 inline std::string urdf(const std::string& file) { return std::string(HANDSIM_SOURCE_DIR) + "/model/hands/" + file; }
 inline std::string shippedConfig(const std::string& file) {
   return std::string(HANDSIM_SOURCE_DIR) + "/experiments/configs/" + file;
+}
+
+/// The resolved config is valid input with absolute paths: run `a`'s config.yaml
+/// into `b` and its meta.json into `c`; `files` and the metrics are byte for byte
+/// `a`'s, and config.yaml is a fixed point (from meta.json only the number spelling
+/// of config.yaml may differ: JSON numbers).
+inline void expectRunReproducedByItsRecord(const RunOutcome& ref_run, const std::string& a, const std::string& b,
+                                           const std::string& c, const std::vector<std::string>& files) {
+  const RunOutcome from_yaml = runExperiment(loadConfig(a + "/config.yaml"), b);
+  const RunOutcome from_meta = runExperiment(loadConfig(a + "/meta.json"), c);
+  ASSERT_TRUE(from_yaml.ok) << from_yaml.reason;
+  ASSERT_TRUE(from_meta.ok) << from_meta.reason;
+  for (const std::string& f : files) {
+    const std::string ref = slurp(a + "/" + f);
+    ASSERT_FALSE(ref.empty()) << f;
+    EXPECT_TRUE(slurp(b + "/" + f) == ref) << f << " from config.yaml";
+    EXPECT_TRUE(slurp(c + "/" + f) == ref) << f << " from meta.json";
+  }
+  EXPECT_TRUE(slurp(b + "/config.yaml") == slurp(a + "/config.yaml"));
+  EXPECT_EQ(from_yaml.metrics, ref_run.metrics);
+  EXPECT_EQ(from_meta.metrics, ref_run.metrics);
 }
 
 }  // namespace handsim::test

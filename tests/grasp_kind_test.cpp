@@ -419,21 +419,7 @@ TEST(GraspKind, ConfigYamlAndMetaJsonOfARunReproduceIt) {
   const std::string a = tempDir("rt_a"), b = tempDir("rt_b"), c = tempDir("rt_c");
   const RunOutcome ref_run = runExperiment(loadConfig(kConfig), a);
   ASSERT_TRUE(ref_run.ok) << ref_run.reason;
-  const RunOutcome from_yaml = runExperiment(loadConfig(a + "/config.yaml"), b);
-  const RunOutcome from_meta = runExperiment(loadConfig(a + "/meta.json"), c);
-  ASSERT_TRUE(from_yaml.ok) << from_yaml.reason;
-  ASSERT_TRUE(from_meta.ok) << from_meta.reason;
-  for (const char* f : {"trajectory.csv", "grasp.csv", "contacts.csv", "quality.json"}) {
-    const std::string ref = test::slurp(a + "/" + f);
-    ASSERT_FALSE(ref.empty()) << f;
-    EXPECT_TRUE(test::slurp(b + "/" + f) == ref) << f << " from config.yaml";
-    EXPECT_TRUE(test::slurp(c + "/" + f) == ref) << f << " from meta.json";
-  }
-  // config.yaml of a run from config.yaml is that config.yaml (a fixed point); from meta.json
-  // only its number spelling may differ (1.0e-5 -> 1e-05: JSON numbers)
-  EXPECT_TRUE(test::slurp(b + "/config.yaml") == test::slurp(a + "/config.yaml"));
-  EXPECT_EQ(from_yaml.metrics, ref_run.metrics);
-  EXPECT_EQ(from_meta.metrics, ref_run.metrics);
+  test::expectRunReproducedByItsRecord(ref_run, a, b, c, {"trajectory.csv", "grasp.csv", "contacts.csv", "quality.json"});
 }
 
 }  // namespace
