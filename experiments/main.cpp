@@ -25,52 +25,109 @@ int plot(const std::string& args) {
   return rc == 0 ? 0 : 2;
 }
 
+// Everything the command line sets.
+struct Args {
+  std::string urdf_path, config_path, out_dir, shard_spec;
+  bool uncoupled = false, do_plot = false, slurm = false;
+  int array_size = 0;
+  handsim::SweepOptions sweep;
+  handsim::SlurmOptions slurm_opt;
+  std::vector<std::string> merge_dirs;
+  std::string defaultOut() const {
+    return out_dir.empty() ? "out/" + std::filesystem::path(config_path).stem().string() : out_dir;
+  }
+};
+
+int doModel(const Args& a) {
+  handsim::ModelOptions opt;
+  opt.enforce_mimic = !a.uncoupled;
+  const handsim::HandDescription desc = handsim::loadUrdfFile(a.urdf_path);
+  for (const std::string& w : desc.warnings) std::cerr << "handsim: warning: " << w << "\n";
+  handsim::HandModel model(desc, opt);
+  model.finalize();
+  std::cout << model.summaryJson() << "\n";
+  return 0;
+}
+
+int doRun(const Args& a) {
+  const handsim::Config cfg = handsim::loadConfig(a.config_path);
+  if (cfg.sweep.present) std::cerr << "handsim: note: the sweep: section is ignored by `run` (use `sweep`)\n";
+  const std::string out = a.defaultOut();
+  const handsim::RunOutcome oc = handsim::runExperiment(cfg, out);
+  std::cout << "run: " << cfg.kind << " " << oc.status << " at t = " << oc.t_end_s << " s"
+            << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
+  for (const auto& [name, v] : oc.metrics.items()) std::cout << "  " << name << " = " << v.dump() << "\n";
+  const std::string plot_cmd = cfg.experiment->plotCommand(out);
+  if (a.do_plot && cfg.output.plots && !plot_cmd.empty() && plot(plot_cmd) != 0) return 2;
+  return oc.ok ? 0 : 3;
+}
+
+int doSlurm(Args a, bool array_size_given) {
+  if (array_size_given) a.slurm_opt.array_size = a.array_size;
+  a.sweep.out_dir = a.defaultOut();
+  const handsim::SlurmSubmission sub = handsim::writeSlurmSweep(a.config_path, a.sweep, a.slurm_opt);
+  std::cout << "slurm: " << sub.total_runs << " runs as an array of " << sub.array_size << " tasks: "
+            << sub.sweep_sbatch_path << ", then " << sub.merge_sbatch_path << "\n";
+  if (!sub.array_job_id.empty())
+    std::cout << "submitted array job " << sub.array_job_id << "\nsubmitted merge job " << sub.merge_job_id
+              << " (afterok:" << sub.array_job_id << ")\n";
+  return 0;
+}
+
+int doSweep(Args a) {
+  if (!a.shard_spec.empty()) a.sweep.shard = handsim::parseShard(a.shard_spec);
+  a.sweep.out_dir = a.defaultOut();
+  const handsim::SweepReport r = handsim::runSweep(a.config_path, a.sweep);
+  std::cout << "sweep: " << r.selected << " of " << r.total << " runs selected, " << r.ran << " ran, " << r.skipped
+            << " skipped (complete), " << r.failed << " failed -> " << a.sweep.out_dir << "\n";
+  if (a.do_plot) plot("sweep_figures.py " + a.sweep.out_dir + " --out " + a.sweep.out_dir);
+  return 0;
+}
+
+int doMerge(const Args& a) {
+  const std::string out = a.out_dir.empty() ? a.merge_dirs.front() : a.out_dir;
+  const size_t missing = handsim::mergeSweeps(a.merge_dirs, out);
+  std::cout << "merge: summary.csv in " << out << (missing ? ", " + std::to_string(missing) + " runs missing" : "") << "\n";
+  return missing ? 4 : 0;
+}
+
+void addSweepOptions(CLI::App* sweep_cmd, Args& a, CLI::Option*& array_opt) {
+  sweep_cmd->add_option("CONFIG", a.config_path, "YAML config with a sweep: section")->required();
+  sweep_cmd->add_option("--out", a.out_dir, "Output directory (default: out/<config name>)");
+  sweep_cmd->add_option("--jobs,-j", a.sweep.jobs, "Parallel runs (default: all cores)")->check(CLI::NonNegativeNumber);
+  sweep_cmd->add_option("--shard", a.shard_spec, "Run only shard I of N (I/N, 0 <= I < N)");
+  sweep_cmd->add_flag("--resume", a.sweep.resume, "Skip runs already complete in DIR");
+  sweep_cmd->add_flag("--yes", a.sweep.yes, "Allow very large sweeps");
+  sweep_cmd->add_flag("--plot", a.do_plot, "Also make the sweep figures (plots/sweep_figures.py)");
+  auto* slurm_flag = sweep_cmd->add_flag("--slurm", a.slurm, "Write DIR/sweep.sbatch (a Slurm job array) and DIR/merge.sbatch instead of running");
+  array_opt = sweep_cmd->add_option("--array-size", a.array_size, "Slurm array tasks (default: min(runs, 100))")->needs(slurm_flag);
+  sweep_cmd->add_option("--partition", a.slurm_opt.partition, "Slurm partition")->needs(slurm_flag);
+  sweep_cmd->add_option("--time", a.slurm_opt.time_limit, "Slurm time limit per task (e.g. 1:00:00)")->needs(slurm_flag);
+  sweep_cmd->add_option("--cpus-per-task", a.slurm_opt.cpus_per_task, "CPUs (and --jobs) per Slurm task (default 1)")->needs(slurm_flag);
+  sweep_cmd->add_flag("--submit", a.slurm_opt.submit, "Submit the array with sbatch, then merge.sbatch after it (afterok)")->needs(slurm_flag);
+  slurm_flag->excludes(sweep_cmd->get_option("--shard"))->excludes(sweep_cmd->get_option("--jobs"));
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{"handsim: model and control multi-fingered robot hands (Simbody)"};
   app.set_version_flag("--version", std::string(HANDSIM_VERSION) + " (" + HANDSIM_GIT_REV + ")");
   app.require_subcommand(1);
-
-  std::string urdf_path;
-  bool uncoupled = false;
+  Args a;
   auto* model_cmd = app.add_subcommand("model", "Load a URDF hand and print its summary as JSON");
-  model_cmd->add_option("URDF", urdf_path, "URDF file")->required();
-  model_cmd->add_flag("--uncoupled", uncoupled, "Treat <mimic> joints as independent DOFs");
-
-  std::string config_path, out_dir;
-  bool do_plot = false;
-  auto* run_cmd = app.add_subcommand("run", "Run one experiment config: DIR/trajectory.csv + DIR/meta.json");
-  run_cmd->add_option("CONFIG", config_path, "YAML config")->required();
-  run_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
-  run_cmd->add_flag("--plot", do_plot, "Also make the kind's figures (plots/)");
-
-  handsim::SweepOptions sweep_opt;
-  std::string shard_spec;
-  auto* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep: DIR/runs/<id>/..., DIR/summary.csv");
-  sweep_cmd->add_option("CONFIG", config_path, "YAML config with a sweep: section")->required();
-  sweep_cmd->add_option("--out", out_dir, "Output directory (default: out/<config name>)");
-  sweep_cmd->add_option("--jobs,-j", sweep_opt.jobs, "Parallel runs (default: all cores)")->check(CLI::NonNegativeNumber);
-  sweep_cmd->add_option("--shard", shard_spec, "Run only shard I of N (I/N, 0 <= I < N)");
-  sweep_cmd->add_flag("--resume", sweep_opt.resume, "Skip runs already complete in DIR");
-  sweep_cmd->add_flag("--yes", sweep_opt.yes, "Allow very large sweeps");
-  sweep_cmd->add_flag("--plot", do_plot, "Also make the sweep figures (plots/sweep_figures.py)");
-  handsim::SlurmOptions slurm_opt;
-  bool slurm = false;
-  int array_size = 0;
-  auto* slurm_flag = sweep_cmd->add_flag("--slurm", slurm, "Write DIR/sweep.sbatch (a Slurm job array) and DIR/merge.sbatch instead of running");
-  auto* array_opt = sweep_cmd->add_option("--array-size", array_size, "Slurm array tasks (default: min(runs, 100))")->needs(slurm_flag);
-  sweep_cmd->add_option("--partition", slurm_opt.partition, "Slurm partition")->needs(slurm_flag);
-  sweep_cmd->add_option("--time", slurm_opt.time_limit, "Slurm time limit per task (e.g. 1:00:00)")->needs(slurm_flag);
-  sweep_cmd->add_option("--cpus-per-task", slurm_opt.cpus_per_task, "CPUs (and --jobs) per Slurm task (default 1)")->needs(slurm_flag);
-  sweep_cmd->add_flag("--submit", slurm_opt.submit, "Submit the array with sbatch, then merge.sbatch after it (afterok)")->needs(slurm_flag);
-  slurm_flag->excludes(sweep_cmd->get_option("--shard"))->excludes(sweep_cmd->get_option("--jobs"));
-
-  std::vector<std::string> merge_dirs;
+  model_cmd->add_option("URDF", a.urdf_path, "URDF file")->required();
+  model_cmd->add_flag("--uncoupled", a.uncoupled, "Treat <mimic> joints as independent DOFs");
+  auto* run_cmd = app.add_subcommand("run", "Run one experiment config (any kind): DIR/trajectory.csv, the kind's files, DIR/meta.json");
+  run_cmd->add_option("CONFIG", a.config_path, "YAML config (or a run's meta.json)")->required();
+  run_cmd->add_option("--out", a.out_dir, "Output directory (default: out/<config name>)");
+  run_cmd->add_flag("--plot", a.do_plot, "Also make the kind's figures (plots/)");
+  auto* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep (any kind): DIR/runs/<id>/..., DIR/summary.csv");
+  CLI::Option* array_opt = nullptr;
+  addSweepOptions(sweep_cmd, a, array_opt);
   auto* merge_cmd = app.add_subcommand("merge", "Join the finished runs of sweep shards into one summary.csv");
-  merge_cmd->add_option("DIR", merge_dirs, "Sweep output directories")->required();
-  merge_cmd->add_option("--out", out_dir, "Where to write summary.csv (default: the first DIR)");
-
+  merge_cmd->add_option("DIR", a.merge_dirs, "Sweep output directories")->required();
+  merge_cmd->add_option("--out", a.out_dir, "Where to write summary.csv (default: the first DIR)");
   // The per-kind programs of earlier releases: `run` does them all now.
   CLI::App* old_cmds[3];
   const char* old_names[3] = {"grasp", "teleop", "tendon"};
@@ -78,12 +135,8 @@ int main(int argc, char** argv) {
     old_cmds[k] = app.add_subcommand(old_names[k], std::string("Removed: use `handsim run CONFIG` with `kind: ") + old_names[k] + "`");
     old_cmds[k]->allow_extras();
   }
-
   CLI11_PARSE(app, argc, argv);
 
-  auto defaultOut = [&]() {
-    return out_dir.empty() ? "out/" + std::filesystem::path(config_path).stem().string() : out_dir;
-  };
   for (int k = 0; k < 3; ++k)
     if (*old_cmds[k]) {
       std::cerr << "handsim: `handsim " << old_names[k] << "` is gone: put `kind: " << old_names[k]
@@ -92,48 +145,10 @@ int main(int argc, char** argv) {
       return 1;
     }
   try {
-    if (*model_cmd) {
-      handsim::ModelOptions opt;
-      opt.enforce_mimic = !uncoupled;
-      const handsim::HandDescription desc = handsim::loadUrdfFile(urdf_path);
-      for (const std::string& w : desc.warnings) std::cerr << "handsim: warning: " << w << "\n";
-      handsim::HandModel model(desc, opt);
-      model.finalize();
-      std::cout << model.summaryJson() << "\n";
-    } else if (*run_cmd) {
-      const handsim::Config cfg = handsim::loadConfig(config_path);
-      if (cfg.sweep.present) std::cerr << "handsim: note: the sweep: section is ignored by `run` (use `sweep`)\n";
-      const std::string out = defaultOut();
-      const handsim::RunOutcome oc = handsim::runExperiment(cfg, out);
-      std::cout << "run: " << cfg.kind << " " << oc.status << " at t = " << oc.t_end_s << " s"
-                << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
-      for (const auto& [name, v] : oc.metrics.items()) std::cout << "  " << name << " = " << v.dump() << "\n";
-      const std::string plot_cmd = cfg.experiment->plotCommand(out);
-      if (do_plot && cfg.output.plots && !plot_cmd.empty() && plot(plot_cmd) != 0) return 2;
-      return oc.ok ? 0 : 3;
-    } else if (*sweep_cmd && slurm) {
-      if (array_opt->count()) slurm_opt.array_size = array_size;
-      sweep_opt.out_dir = defaultOut();
-      const handsim::SlurmSubmission sub = handsim::writeSlurmSweep(config_path, sweep_opt, slurm_opt);
-      std::cout << "slurm: " << sub.total_runs << " runs as an array of " << sub.array_size << " tasks: "
-                << sub.sweep_sbatch_path << ", then " << sub.merge_sbatch_path << "\n";
-      if (!sub.array_job_id.empty())
-        std::cout << "submitted array job " << sub.array_job_id << "\nsubmitted merge job " << sub.merge_job_id
-                  << " (afterok:" << sub.array_job_id << ")\n";
-    } else if (*sweep_cmd) {
-      if (!shard_spec.empty()) sweep_opt.shard = handsim::parseShard(shard_spec);
-      sweep_opt.out_dir = defaultOut();
-      const handsim::SweepReport r = handsim::runSweep(config_path, sweep_opt);
-      std::cout << "sweep: " << r.selected << " of " << r.total << " runs selected, " << r.ran << " ran, "
-                << r.skipped << " skipped (complete), " << r.failed << " failed -> " << sweep_opt.out_dir << "\n";
-      if (do_plot) plot("sweep_figures.py " + sweep_opt.out_dir + " --out " + sweep_opt.out_dir);
-    } else if (*merge_cmd) {
-      const std::string out = out_dir.empty() ? merge_dirs.front() : out_dir;
-      const size_t missing = handsim::mergeSweeps(merge_dirs, out);
-      std::cout << "merge: summary.csv in " << out << (missing ? ", " + std::to_string(missing) + " runs missing" : "")
-                << "\n";
-      return missing ? 4 : 0;
-    }
+    if (*model_cmd) return doModel(a);
+    if (*run_cmd) return doRun(a);
+    if (*sweep_cmd) return a.slurm ? doSlurm(a, array_opt->count() > 0) : doSweep(a);
+    if (*merge_cmd) return doMerge(a);
   } catch (const std::exception& e) {
     std::cerr << "handsim: error: " << e.what() << "\n";
     return 1;

@@ -402,6 +402,34 @@ TEST(GraspKind, SharedSectionsTheKindDoesNotUseAreRefusedNamingTheKind) {
   }
 }
 
+// Issue 14 review: the grasp program dropped hand.limit_stiffness and refused
+// hand.coupled. The shared hand section now reaches the grasp's model: uncoupled,
+// the distal joints are motors of their own (their qref columns appear) and the
+// stop stiffness is the configured one.
+TEST(GraspKind, TheSharedHandSectionIsHonoured) {
+  YAML::Node root = shipped();
+  root["hand"]["coupled"] = false;
+  root["hand"]["limit_stiffness_Nm_per_rad"] = 5;
+  root["grasp"]["auto_grasp"]["breakaway"] = YAML::Node(YAML::NodeType::Sequence);  // no clutch without a coupling
+  root["duration_s"] = 0.05;
+  const std::string out = tempDir("hand_section");
+  const RunOutcome oc = runExperiment(parseConfig(root, kConfig), out);
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  const std::string header = test::slurp(out + "/trajectory.csv").substr(0, test::slurp(out + "/trajectory.csv").find('\n'));
+  for (const char* col : {"f1_j3_qref_rad", "f2_j3_qref_rad", "f3_j3_qref_rad", "f2_spread_qref_rad"})
+    EXPECT_NE(header.find(col), std::string::npos) << col;
+  const json meta = readJson(out + "/meta.json");
+  EXPECT_EQ(meta["config"]["hand"]["coupled"], false);
+  EXPECT_EQ(meta["config"]["hand"]["limit_stiffness_Nm_per_rad"], 5);
+  // coupled (the shipped config): the followers are not motors
+  const std::string out_c = tempDir("hand_coupled");
+  YAML::Node coupled = shipped();
+  coupled["duration_s"] = 0.05;
+  ASSERT_TRUE(runExperiment(parseConfig(coupled, kConfig), out_c).ok);
+  const std::string hc = test::slurp(out_c + "/trajectory.csv");
+  EXPECT_EQ(hc.substr(0, hc.find('\n')).find("f1_j3_qref_rad"), std::string::npos);
+}
+
 TEST(GraspKind, RunsThroughHandsimRun) {
   const std::string out = tempDir("cli");
   const test::CliResult r = test::runCli("run " + kConfig + " --out " + out);
