@@ -25,10 +25,6 @@ int editDistance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
-bool Config::given(const std::string& section) const {
-  return std::find(sections.begin(), sections.end(), section) != sections.end();
-}
-
 namespace {
 
 constexpr double kDeg = M_PI / 180;
@@ -304,7 +300,6 @@ Config parseConfig(const YAML::Node& root, const std::string& source) {
   }
   const ExperimentKind& kind = *c.experiment;
   checkTopLevel(r, root, kind);
-  for (const auto& kv : root) c.sections.push_back(kv.first.as<std::string>());
   const std::vector<std::string> used = kind.sharedSections();
   if (!root["hand"] && std::count(used.begin(), used.end(), "hand")) r.fail(root, "hand", "required section (hand.urdf)");
   c.record = YAML::Node(YAML::NodeType::Map);

@@ -164,14 +164,12 @@ struct Config {
   OutputConfig output;
   SweepConfig sweep;
   std::shared_ptr<const KindConfig> own;  ///< the kind's own section
-  std::vector<std::string> sections;      ///< top-level sections given in the file
   YAML::Node record;                ///< the resolved config: every default, absolute paths (valid input)
   YAML::Node input;                 ///< the tree as read (for the file:line of later errors)
 
   /// The kind's own section as its type (the kind's files only).
   template <class C>
   const C& ownAs() const { return dynamic_cast<const C&>(*own); }
-  bool given(const std::string& section) const;
 };
 
 /// "source:line: key: what", the line of the deepest element of the dotted

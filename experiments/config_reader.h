@@ -1,6 +1,7 @@
 // Typed, located reads from one YAML config file: every error names
 // file:line, the dotted key and what was expected; unknown keys suggest the
-// nearest valid one. Shared by all config parsers (run/sweep, grasp, teleop).
+// nearest valid one. Used by the declared sections (experiments/config_schema.h)
+// and by the kinds for their cross-section checks.
 #pragma once
 #include <yaml-cpp/yaml.h>
 
