@@ -100,6 +100,14 @@ Section<ControllerConfig> controllerSection() {
       if (n[k] && !jt) r.fail(n[k], p + "." + k, "only for kind 'jacobian_transpose' (kind is '" + c.kind + "')");
     if (n["null_space_damping_Nms"] && !task)
       r.fail(n["null_space_damping_Nms"], p + ".null_space_damping_Nms", "only for kind 'task_space' (kind is '" + c.kind + "')");
+    const bool joint = c.kind == "joint_ct", none = c.kind == "none";
+    if (n["targets_deg"] && !joint)
+      r.fail(n["targets_deg"], p + ".targets_deg", "joint targets are for kind 'joint_ct' (kind is '" + c.kind + "'; Cartesian kinds take target_mm)");
+    if (n["target_mm"] && (joint || none))
+      r.fail(n["target_mm"], p + ".target_mm", "a fingertip target is for the Cartesian kinds (kind is '" + c.kind + "')");
+    for (const char* k : {"omega_n_rad_per_s", "zeta", "kp", "kd", "reference", "time_constant_s", "move_time_s",
+                          "effort_limit", "effort_limit_Nm", "mismatch"})
+      if (n[k] && none) r.fail(n[k], p + "." + k, "not used by controller kind 'none'");
     if (n["omega_n_rad_per_s"] && jt)
       r.fail(n["omega_n_rad_per_s"], p + ".omega_n_rad_per_s", "kind 'jacobian_transpose' takes stiffness_N_per_m / damping_N_s_per_m");
   });
@@ -108,6 +116,9 @@ Section<ControllerConfig> controllerSection() {
     std::vector<std::string> drop;
     if (c.kind != "task_space") drop.push_back("null_space_damping_Nms");
     if (c.kind != "jacobian_transpose") drop.push_back("joint_damping_Nms");
+    if (c.kind != "joint_ct") drop.push_back("targets_deg");
+    if (c.kind == "none")
+      for (const char* k : {"zeta", "reference", "time_constant_s", "move_time_s", "effort_limit", "mismatch"}) drop.push_back(k);
     return drop;
   });
   return s;

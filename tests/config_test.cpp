@@ -38,13 +38,15 @@ const std::string kHand = "hand:\n  urdf: " + std::string(HANDSIM_SOURCE_DIR) + 
 }  // namespace
 
 TEST(Config, DefaultsAndUnits) {
-  TempConfig c(kHand + "initial:\n  q_deg: {j1: 90}\ncontroller:\n  targets_deg: {j2: 45}\n  target_mm: {link: tip, xyz: [10, 20, 30]}\n");
+  TempConfig c(kHand + "initial:\n  q_deg: {j1: 90}\ncontroller:\n  targets_deg: {j2: 45}\n");
+  const Config cart =
+      parseConfig(YAML::Load(kHand + "controller:\n  kind: ik_cartesian\n  target_mm: {link: tip, xyz: [10, 20, 30]}\n"), c.path);
+  EXPECT_DOUBLE_EQ(cart.controller.target->xyz_m[2], 0.030);
   const Config cfg = loadConfig(c.path);
   EXPECT_NE(cfg.hand.urdf.find("model/hands/planar_finger.urdf"), std::string::npos);
   EXPECT_TRUE(cfg.hand.coupled);
   EXPECT_DOUBLE_EQ(cfg.initial.q_rad.at("j1"), M_PI / 2);
   EXPECT_DOUBLE_EQ(cfg.controller.targets_rad.at("j2"), M_PI / 4);
-  EXPECT_DOUBLE_EQ(cfg.controller.target->xyz_m[2], 0.030);
   EXPECT_EQ(cfg.integrator.name, "cvode");
   EXPECT_DOUBLE_EQ(cfg.hand.gravity_m_per_s2[2], -9.80665);
   EXPECT_FALSE(cfg.sweep.present);
@@ -234,4 +236,14 @@ TEST(Config, UnknownKindListsTheKinds) {
   EXPECT_NE(msg.find("kind: 'grip' is not one of: trajectory, grasp, teleop, tendon"), std::string::npos) << msg;
   const std::string own = errorOf(kHand + "grasp:\n  cone_edges: 8\n");
   EXPECT_NE(own.find("grasp: not used by kind 'trajectory'"), std::string::npos) << own;
+}
+
+// A controller key the controller kind does not use is refused, never ignored.
+TEST(Config, ControllerKeysOfAnotherControllerKindAreRefused) {
+  const std::string t = errorOf(kHand + "controller:\n  kind: task_space\n  targets_deg: {j1: 10}\n");
+  EXPECT_NE(t.find("controller.targets_deg: joint targets are for kind 'joint_ct'"), std::string::npos) << t;
+  const std::string m = errorOf(kHand + "controller:\n  kind: joint_ct\n  target_mm: {link: tip, xyz: [1, 2, 3]}\n");
+  EXPECT_NE(m.find("controller.target_mm: a fingertip target is for the Cartesian kinds"), std::string::npos) << m;
+  const std::string n = errorOf(kHand + "controller:\n  kind: none\n  omega_n_rad_per_s: 20\n");
+  EXPECT_NE(n.find("controller.omega_n_rad_per_s: not used by controller kind 'none'"), std::string::npos) << n;
 }
