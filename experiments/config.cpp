@@ -284,8 +284,9 @@ void checkTopLevel(const ConfigReader& r, const YAML::Node& root, const Experime
     std::stringstream ss(dotted);
     bool present = true;
     for (std::string part; present && std::getline(ss, part, '.');) {
-      if (!n.IsMap() || !n[part]) present = false;
-      else n.reset(n[part]);
+      const YAML::Node& cur = n;  // const access: reading never inserts
+      if (!cur.IsMap() || !cur[part]) present = false;
+      else n.reset(cur[part]);
     }
     if (present) r.fail(n, dotted, "not used by kind '" + kind.name() + "'");
   }
@@ -340,9 +341,10 @@ std::string locatedMessage(const Config& cfg, const std::string& key, const std:
   std::stringstream ss(key);
   for (std::string part; n && std::getline(ss, part, '.');) {
     YAML::Node next;
+    const YAML::Node& cur = n;  // const access: reading never inserts (runs may share no state)
     const bool digits = !part.empty() && std::all_of(part.begin(), part.end(), ::isdigit);
-    if (n.IsSequence() && digits && std::stoul(part) < n.size()) next.reset(n[std::stoul(part)]);
-    else if (n.IsMap() && n[part]) next.reset(n[part]);
+    if (cur.IsSequence() && digits && std::stoul(part) < cur.size()) next.reset(cur[std::stoul(part)]);
+    else if (cur.IsMap() && cur[part]) next.reset(cur[part]);
     else break;
     n.reset(next);
     if (n.Mark().line >= 0) line = n.Mark().line;
