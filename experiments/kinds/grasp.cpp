@@ -86,7 +86,9 @@ struct GraspRun : ExperimentRun {
   std::vector<std::string> columns() const override;
   void sample(const SimTK::State& s, double* row) override;
   void finish(const SimTK::State* final_state, RunResults& out) override;
-  std::vector<GraspContact> activeContacts(const SimTK::State& s, std::vector<int>* which = nullptr) const;
+  /// The active contacts of `rep` (contacts->report(s)) in the object frame; `which`: their report indices.
+  std::vector<GraspContact> activeContacts(const SimTK::State& s, const std::vector<ContactReport>& rep,
+                                           std::vector<int>* which = nullptr) const;
 };
 
 // mu of each link with the object: the material table, or the object's own mu.
@@ -232,9 +234,9 @@ std::vector<std::string> GraspRun::columns() const {
 }
 
 // Active contacts in the object frame: p_O, inward normal n_O = -R_OW n_W.
-std::vector<GraspContact> GraspRun::activeContacts(const SimTK::State& s, std::vector<int>* which) const {
+std::vector<GraspContact> GraspRun::activeContacts(const SimTK::State& s, const std::vector<ContactReport>& rep,
+                                                   std::vector<int>* which) const {
   std::vector<GraspContact> out;
-  const std::vector<ContactReport> rep = contacts->report(s);
   const SimTK::Transform X_WO = objectPoseInWorld(*plant, s, contacts->objects().front());
   for (size_t i = 0; i < rep.size(); ++i) {
     if (!rep[i].active) continue;
@@ -260,12 +262,12 @@ void GraspRun::sample(const SimTK::State& s, double* row) {
     breakaways += b.breakaways;
   }
   std::vector<int> which;
-  const std::vector<GraspContact> gcs = activeContacts(s, &which);
+  const std::vector<ContactReport> rep = contacts->report(s);
+  const std::vector<GraspContact> gcs = activeContacts(s, rep, &which);
   const GwsResult q = evaluateGrasp(gcs, p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
   const Wrench6& w = q.worst_direction;
   quality.row({s.getTime(), static_cast<double>(gcs.size()), q.force_closure ? 1.0 : 0.0, q.epsilon, q.volume, w[0], w[1],
                w[2], w[3], w[4], w[5], static_cast<double>(breakaways)});
-  const std::vector<ContactReport> rep = contacts->report(s);
   for (size_t k = 0; k < gcs.size(); ++k) {
     const int i = which[k];
     contact_rows.rowText({formatDouble(s.getTime()), point_link[i], rep[i].point, formatDouble(gcs[k].p_O[0]),
@@ -294,8 +296,8 @@ ordered_json timeOrNull(double t_s) { return t_s >= 0 && std::isfinite(t_s) ? or
 // quality.json: the final grasp, its contacts, clutches and motors.
 ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsResult& q) {
   std::vector<int> which;
-  const std::vector<GraspContact> gcs = run.activeContacts(s, &which);
   const std::vector<ContactReport> rep = run.contacts->report(s);
+  const std::vector<GraspContact> gcs = run.activeContacts(s, rep, &which);
   const AutoGraspStatus st = run.grasp->status(s);
   ordered_json qj;
   qj["time_s"] = s.getTime();
@@ -336,7 +338,7 @@ void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
   out.files.emplace_back("contacts.csv", contact_rows.text());
   if (!final_state) return;  // diverged: no final grasp to evaluate
   const SimTK::State& s = *final_state;
-  const GraspWrenchSpace gws = computeL1Gws(activeContacts(s), p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
+  const GraspWrenchSpace gws = computeL1Gws(activeContacts(s, contacts->report(s)), p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
   const GwsResult& q = gws.quality;
   const ordered_json qj = qualityJson(*this, s, q);
   std::set<std::string> links;
