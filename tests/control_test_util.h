@@ -7,8 +7,19 @@
 #include <string>
 
 #include "model/hand_model.h"
+#include "model/simbody.h"
 
 namespace handsim::test {
+
+/// Forward kinematics on a separate (finalized) copy of the plant: link origin in World at actuated q.
+inline SimTK::Vec3 tipAt(const HandModel& plant, const SimTK::Vector& qa, const std::string& link) {
+  HandModel model(plant.description(), plant.options());
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setActuatedQ(model, s, qa);
+  model.system().realize(s, SimTK::Stage::Position);
+  return stationLocationInWorld(model, s, link, SimTK::Vec3(0));
+}
 
 /// Integrates with RK-Merson (accuracy, constraint tolerance) from `state` to t_end,
 /// calling f at t = 0 and every sample_s with the state realized to Velocity.

@@ -28,14 +28,7 @@ constexpr int kThreadEvaluations = 200;
 
 std::string hand(const std::string& f) { return std::string(HANDSIM_SOURCE_DIR) + "/model/hands/" + f; }
 
-SimTK::Vec3 tipAt(const HandModel& plant, const SimTK::Vector& qa, const std::string& link) {
-  HandModel model(plant.description(), plant.options());
-  model.finalize();
-  SimTK::State s = model.makeState();
-  setActuatedQ(model, s, qa);
-  model.system().realize(s, SimTK::Stage::Position);
-  return stationLocationInWorld(model, s, link, SimTK::Vec3(0));
-}
+using test::tipAt;
 
 // mobilityForces of one calcForce on `s`, realized to Velocity first (a State
 // copy is realized only through Instance).

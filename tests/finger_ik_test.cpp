@@ -13,6 +13,7 @@
 #include <functional>
 
 #include "model/urdf_loader.h"
+#include "tests/control_test_util.h"
 
 using namespace handsim;
 
@@ -54,14 +55,7 @@ SimTK::Vector vec(std::initializer_list<double> v) {
   return out;
 }
 
-SimTK::Vec3 tipAt(const HandModel& plant, const SimTK::Vector& qa, const std::string& link) {
-  HandModel model(plant.description(), plant.options());
-  model.finalize();
-  SimTK::State s = model.makeState();
-  setActuatedQ(model, s, qa);
-  model.system().realize(s, SimTK::Stage::Position);
-  return stationLocationInWorld(model, s, link, SimTK::Vec3(0));
-}
+using test::tipAt;
 
 SimTK::Vec3 toVec3(const Eigen::Vector3d& v) { return SimTK::Vec3(v[0], v[1], v[2]); }
 

@@ -54,14 +54,17 @@ double secondOrder(double wn, double zeta, double e0, double ed0, double t) {
   return std::exp(-zeta * wn * t) * (e0 * std::cos(wd * t) + (ed0 + zeta * wn * e0) / wd * std::sin(wd * t));
 }
 
-// Forward kinematics on a separate (finalized) copy of the plant.
-SimTK::Vec3 tipAt(const HandModel& plant, const SimTK::Vector& qa, const std::string& link) {
-  HandModel model(plant.description(), plant.options());
-  model.finalize();
-  SimTK::State s = model.makeState();
-  setActuatedQ(model, s, qa);
-  model.system().realize(s, SimTK::Stage::Position);
-  return stationLocationInWorld(model, s, link, SimTK::Vec3(0));
+using test::tipAt;
+
+// The planar finger URDF's mass properties (model/hands/planar_finger.urdf), for the closed-form G(q).
+PlanarFingerInertia planarFingerUrdfInertia() {
+  PlanarFingerInertia p;
+  p.m1_kg = 0.062139;
+  p.m2_kg = 0.041377;
+  p.lc1_m = p.lc2_m = 0.025;
+  p.I1_kgm2 = 1.2945625e-05;
+  p.I2_kgm2 = 8.6202083e-06;
+  return p;
 }
 
 }  // namespace
@@ -165,12 +168,7 @@ TEST(TaskSpaceControl, JacobianTransposePdSettlesAtGravityBalance) {
   simulate(model, s, 4.0, [](const SimTK::State&) {});
   model.system().realize(s, SimTK::Stage::Velocity);
   const ControlSample cs = pd.sample(s);
-  PlanarFingerInertia p;
-  p.m1_kg = 0.062139;
-  p.m2_kg = 0.041377;
-  p.lc1_m = p.lc2_m = 0.025;
-  p.I1_kgm2 = 1.2945625e-05;
-  p.I2_kgm2 = 8.6202083e-06;
+  const PlanarFingerInertia p = planarFingerUrdfInertia();
   const Eigen::Vector2d q(cs.q[0], cs.q[1]);
   const Eigen::Matrix2d J = planarJacobian(PlanarFingerGeometry{}, q);
   const Eigen::Vector2d e(cs.p_des_W[0][0] - cs.p_W[0][0], cs.p_des_W[0][2] - cs.p_W[0][2]);
@@ -269,12 +267,7 @@ TEST(TaskSpaceControl, JacobianTransposePdPerAxisStiffnessSettlesAtGravityBalanc
   simulate(model, s, 4.0, [](const SimTK::State&) {});
   model.system().realize(s, SimTK::Stage::Velocity);
   const ControlSample cs = pd.sample(s);
-  PlanarFingerInertia p;
-  p.m1_kg = 0.062139;
-  p.m2_kg = 0.041377;
-  p.lc1_m = p.lc2_m = 0.025;
-  p.I1_kgm2 = 1.2945625e-05;
-  p.I2_kgm2 = 8.6202083e-06;
+  const PlanarFingerInertia p = planarFingerUrdfInertia();
   const Eigen::Vector2d q(cs.q[0], cs.q[1]);
   const Eigen::Matrix2d J = planarJacobian(PlanarFingerGeometry{}, q);
   const Eigen::Vector2d e(cs.p_des_W[0][0] - cs.p_W[0][0], cs.p_des_W[0][2] - cs.p_W[0][2]);
