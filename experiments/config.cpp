@@ -37,6 +37,7 @@ Section<HandConfig> handSection() {
   Section<H> s;
   s.file("urdf", &H::urdf, true)
       .flag("coupled", &H::coupled, true)
+      .choice("inertia", &H::inertia, "repair", {"repair", "strict"})
       .vec3("base_xyz_mm", &H::base_xyz_m, {0, 0, 0}, kMm)
       .vec3("base_rpy_deg", &H::base_rpy_rad, {0, 0, 0}, kDeg)
       .vec3("gravity_m_per_s2", &H::gravity_m_per_s2, {0, 0, -9.80665})

@@ -33,6 +33,7 @@ class ConfigError : public std::runtime_error {
 struct HandConfig {
   std::string urdf;                 ///< absolute path (resolved against the config's folder)
   bool coupled = true;              ///< enforce <mimic> couplings
+  std::string inertia = "repair";   ///< repair | strict: unphysical URDF inertias (model/urdf_loader.h)
   Vec3d base_xyz_m{0, 0, 0};        ///< palm/base pose in World (config: base_xyz_mm)
   Vec3d base_rpy_rad{0, 0, 0};      ///< (config: base_rpy_deg), URDF roll-pitch-yaw
   Vec3d gravity_m_per_s2{0, 0, -9.80665};

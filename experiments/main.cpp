@@ -13,6 +13,7 @@
 #include "model/hand_model.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
+#include "model/urdf_loader.h"
 
 namespace {
 
@@ -27,7 +28,7 @@ int plot(const std::string& args) {
 
 // Everything the command line sets.
 struct Args {
-  std::string urdf_path, config_path, out_dir, shard_spec;
+  std::string urdf_path, config_path, out_dir, shard_spec, inertia = "repair";
   bool uncoupled = false, do_plot = false, slurm = false;
   int array_size = 0;
   handsim::SweepOptions sweep;
@@ -41,7 +42,9 @@ struct Args {
 int doModel(const Args& a) {
   handsim::ModelOptions opt;
   opt.enforce_mimic = !a.uncoupled;
-  const handsim::HandDescription desc = handsim::loadUrdfFile(a.urdf_path);
+  handsim::UrdfOptions uo;
+  uo.inertia = handsim::inertiaPolicyFromName(a.inertia);
+  const handsim::HandDescription desc = handsim::loadUrdfFile(a.urdf_path, uo);
   for (const std::string& w : desc.warnings) std::cerr << "handsim: warning: " << w << "\n";
   handsim::HandModel model(desc, opt);
   model.finalize();
@@ -118,6 +121,8 @@ int main(int argc, char** argv) {
   auto* model_cmd = app.add_subcommand("model", "Load a URDF hand and print its summary as JSON");
   model_cmd->add_option("URDF", a.urdf_path, "URDF file")->required();
   model_cmd->add_flag("--uncoupled", a.uncoupled, "Treat <mimic> joints as independent DOFs");
+  model_cmd->add_option("--inertia", a.inertia, "Unphysical inertia tensors: repair (nearest physical, with a warning) or strict (refuse)")
+      ->check(CLI::IsMember({"repair", "strict"}));
   auto* run_cmd = app.add_subcommand("run", "Run one experiment config (any kind): DIR/trajectory.csv, the kind's files, DIR/meta.json");
   run_cmd->add_option("CONFIG", a.config_path, "YAML config (or a run's meta.json)")->required();
   run_cmd->add_option("--out", a.out_dir, "Output directory (default: out/<config name>)");

@@ -106,7 +106,8 @@ SimulationOptions simulationOptions(const Config& cfg, ExperimentRun& run) {
 // meta.json: what ran, how it ended, what it wrote, the integrator's work, the metrics, the resolved config.
 ordered_json metaJson(const Config& cfg, const RunOptions& options, const RunOutcome& out, const std::string& traj,
                       const ordered_json& files, size_t samples, const ordered_json& last_good,
-                      const SimulationResult& sim, const RunResults& res) {
+                      const SimulationResult& sim, const RunResults& res,
+                      const std::vector<std::string>& hand_warnings) {
   ordered_json meta;
   if (!options.sweep_meta_json.empty()) {
     const ordered_json sm = ordered_json::parse(options.sweep_meta_json);
@@ -127,6 +128,8 @@ ordered_json metaJson(const Config& cfg, const RunOptions& options, const RunOut
   if (!out.ok) meta["last_good_state"] = last_good;
   meta["integrator"] = integratorJson(cfg, sim.stats);
   meta["metrics"] = out.metrics;
+  // what the URDF loader accepted with a change (repaired inertias, skipped meshes)
+  if (!hand_warnings.empty()) meta["hand_warnings"] = hand_warnings;
   for (const auto& [k, v] : res.meta.items()) meta[k] = v;
   meta["config"] = ordered_json::parse(configToJson(cfg));
   meta["wall_time_s"] = out.wall_time_s;
@@ -197,7 +200,8 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   const ordered_json meta =
-      metaJson(cfg, options, out, traj, files, csv.rows(), out.ok ? ordered_json() : last_good.json(model, moving), sim, res);
+      metaJson(cfg, options, out, traj, files, csv.rows(), out.ok ? ordered_json() : last_good.json(model, moving), sim, res,
+               model.description().warnings);
   writeFileAtomic((dir / "meta.json").string(), meta.dump(2) + "\n");
   return out;
 }

@@ -56,6 +56,14 @@ struct JointSpec {
   MimicSpec mimic;
 };
 
+/// A URDF inertia tensor the loader made physical (urdf_loader.h, InertiaPolicy::Repair).
+struct InertiaRepair {
+  std::string link;
+  SimTK::Vec3 old_moments_kg_m2{0};  ///< principal moments as written, ascending
+  SimTK::Vec3 new_moments_kg_m2{0};  ///< after the repair, same principal axes and order
+  double change_kg_m2 = 0;           ///< |new - old| (= Frobenius norm of the tensor change)
+};
+
 struct HandDescription {
   std::string name;                 ///< <robot name>
   std::string source;               ///< file path or "<string>"
@@ -65,6 +73,8 @@ struct HandDescription {
   /// What the loader accepted but dropped (e.g. an unresolvable mesh), one line each,
   /// naming the link/joint and element.
   std::vector<std::string> warnings;
+  /// Inertia tensors repaired at load (each also has a line in `warnings`).
+  std::vector<InertiaRepair> inertia_repairs;
 
   /// Index of a link / joint by name, or -1.
   int findLink(const std::string& name) const;

@@ -245,6 +245,13 @@ std::string HandModel::summaryJson() const {
     if (is_body_frame) ++nbodies;
     bodies.push_back(b);
   }
+  ordered_json repairs = ordered_json::array();
+  for (const InertiaRepair& r : desc_.inertia_repairs)
+    repairs.push_back({{"link", r.link},
+                       {"old_principal_moments_kg_m2", {r.old_moments_kg_m2[0], r.old_moments_kg_m2[1], r.old_moments_kg_m2[2]}},
+                       {"new_principal_moments_kg_m2", {r.new_moments_kg_m2[0], r.new_moments_kg_m2[1], r.new_moments_kg_m2[2]}},
+                       {"change_kg_m2", r.change_kg_m2}});
+  j["inertia_repairs"] = repairs;
   j["num_bodies"] = nbodies;
   j["links"] = bodies;
   ordered_json joints = ordered_json::array();

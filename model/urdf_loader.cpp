@@ -3,7 +3,6 @@
 #include <console_bridge/console.h>
 #include <urdf_parser/urdf_parser.h>
 
-#include <Eigen/Dense>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -15,6 +14,7 @@
 #include <set>
 #include <sstream>
 
+#include "model/inertia_repair.h"
 #include "model/model_error.h"
 
 namespace handsim {
@@ -27,6 +27,12 @@ const char* jointTypeName(JointType type) {
     case JointType::Fixed: return "fixed";
   }
   return "?";
+}
+
+InertiaPolicy inertiaPolicyFromName(const std::string& name) {
+  if (name == "repair") return InertiaPolicy::Repair;
+  if (name == "strict") return InertiaPolicy::Strict;
+  throw std::invalid_argument("unknown inertia policy '" + name + "' (expected repair or strict)");
 }
 
 int HandDescription::findLink(const std::string& n) const {
@@ -148,8 +154,11 @@ std::string resolveMesh(const std::string& filename, const std::string& base_dir
   return fs::is_regular_file(p, ec) ? p.string() : "";
 }
 
+std::string moments(const SimTK::Vec3& l) { return "(" + num(l[0]) + ", " + num(l[1]) + ", " + num(l[2]) + ")"; }
+
 LinkSpec convertLink(const urdf::Link& link, const std::string& source, const std::string& base_dir,
-                     std::vector<std::string>& warnings) {
+                     const UrdfOptions& options, std::vector<std::string>& warnings,
+                     std::vector<InertiaRepair>& repairs) {
   LinkSpec out;
   out.name = link.name;
   if (link.inertial) {
@@ -160,26 +169,31 @@ LinkSpec convertLink(const urdf::Link& link, const std::string& source, const st
     // I_Com in the inertial frame I, then re-expressed in the link frame L.
     for (double v : {in.ixx, in.iyy, in.izz, in.ixy, in.ixz, in.iyz})
       if (!std::isfinite(v)) fail(source, where + "<inertia>: non-finite entry");
-    const SimTK::Mat33 I_I(in.ixx, in.ixy, in.ixz,
-                           in.ixy, in.iyy, in.iyz,
-                           in.ixz, in.iyz, in.izz);
-    // positive definite: leading principal minors > 0
-    const double m1 = in.ixx;
-    const double m2 = in.ixx * in.iyy - in.ixy * in.ixy;
-    const double m3 = SimTK::det(I_I);
-    if (!(m1 > 0 && m2 > 0 && m3 > 0))
-      fail(source, where + "<inertia>: tensor is not positive definite (ixx=" + num(in.ixx) +
-                       " iyy=" + num(in.iyy) + " izz=" + num(in.izz) + " ixy=" + num(in.ixy) +
-                       " ixz=" + num(in.ixz) + " iyz=" + num(in.iyz) + ")");
-    // principal moments must satisfy the triangle inequality of a physical body
-    Eigen::Matrix3d I_e;
-    for (int i = 0; i < 3; ++i)
-      for (int j = 0; j < 3; ++j) I_e(i, j) = I_I(i, j);
-    const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(I_e).eigenvalues();
-    const double slack = 1e-9 * (ev[0] + ev[1] + ev[2]);
-    if (ev[0] + ev[1] + slack < ev[2] || ev[1] + ev[2] + slack < ev[0] ||
-        ev[0] + ev[2] + slack < ev[1])
-      fail(source, where + "<inertia>: principal moments violate the triangle inequality");
+    SimTK::Mat33 I_I(in.ixx, in.ixy, in.ixz,
+                     in.ixy, in.iyy, in.iyz,
+                     in.ixz, in.iyz, in.izz);
+    const std::string entries = "(ixx=" + num(in.ixx) + " iyy=" + num(in.iyy) + " izz=" + num(in.izz) +
+                                " ixy=" + num(in.ixy) + " ixz=" + num(in.ixz) + " iyz=" + num(in.iyz) + ")";
+    // principal moments λ: physical iff λ_i + λ_j ≥ λ_k (an all-zero tensor, a point mass, is)
+    InertiaRepair rep;
+    rep.link = link.name;
+    const SimTK::Mat33 I_fixed = nearestPhysicalInertia(I_I, &rep.old_moments_kg_m2, &rep.new_moments_kg_m2);
+    if (rep.new_moments_kg_m2 != rep.old_moments_kg_m2) {
+      if (options.inertia == InertiaPolicy::Strict) {
+        const double m1 = in.ixx, m2 = in.ixx * in.iyy - in.ixy * in.ixy, m3 = SimTK::det(I_I);
+        if (!(m1 >= 0 && m2 >= 0 && m3 >= 0))
+          fail(source, where + "<inertia>: tensor is not positive definite " + entries +
+                           " (hand.inertia: repair makes it physical)");
+        fail(source, where + "<inertia>: principal moments " + moments(rep.old_moments_kg_m2) +
+                         " kg m^2 violate the triangle inequality " + entries + " (hand.inertia: repair makes it physical)");
+      }
+      rep.change_kg_m2 = (rep.new_moments_kg_m2 - rep.old_moments_kg_m2).norm();
+      I_I = I_fixed;
+      repairs.push_back(rep);
+      warnings.push_back(source + ": " + where + "<inertia>: principal moments " + moments(rep.old_moments_kg_m2) +
+                         " kg m^2 violate the triangle inequality; repaired to " + moments(rep.new_moments_kg_m2) +
+                         " (nearest physical moments, same principal axes; change " + num(rep.change_kg_m2) + " kg m^2)");
+    }
     const SimTK::Transform X_LI = toTransform(in.origin);
     const SimTK::Inertia I_Com_I{SimTK::SymMat33(I_I)};
     out.has_inertial = true;
@@ -280,7 +294,8 @@ JointSpec convertJoint(const urdf::Joint& j, const std::string& source) {
 
 }  // namespace
 
-HandDescription parseUrdfString(const std::string& xml, const std::string& source, const std::string& base_dir) {
+HandDescription parseUrdfString(const std::string& xml, const std::string& source, const std::string& base_dir,
+                                const UrdfOptions& options) {
   urdf::ModelInterfaceSharedPtr model;
   {
     std::lock_guard<std::mutex> lock(g_parse_mutex);
@@ -319,7 +334,7 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
 
   // Links and joints in tree order (parents first), depth-first from the root.
   std::function<void(const urdf::Link&)> visit = [&](const urdf::Link& link) {
-    desc.links.push_back(convertLink(link, source, base_dir, desc.warnings));
+    desc.links.push_back(convertLink(link, source, base_dir, options, desc.warnings, desc.inertia_repairs));
     for (const auto& j : link.child_joints) {
       desc.joints.push_back(convertJoint(*j, source));
       const auto child = model->getLink(j->child_link_name);
@@ -370,16 +385,30 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
     if (!massBeyond(j.child))
       fail(source, "link '" + j.child + "' has no <inertial> and moves on joint '" + j.name +
                        "' with no mass beyond it (singular mass matrix): add an <inertial>");
+    if (j.type != JointType::Revolute && j.type != JointType::Continuous) continue;
+    bool mass_further = false;
+    for (const auto& c : desc.joints)
+      if (c.parent == j.child && massBeyond(c.child)) mass_further = true;
+    if (mass_further) continue;
+    // inertia about the joint axis a (child frame = joint frame): aᵀ I_Com a + m |a × p_Com|²
+    const LinkSpec& l = desc.links[desc.findLink(j.child)];
+    const SimTK::Vec3 a = j.axis_J;
+    const SimTK::Mat33 I = l.I_Com_L.toMat33();
+    const double I_axis = ~a * (I * a) + l.mass_kg * (a % l.p_LCom).normSqr();
+    const double scale = I(0, 0) + I(1, 1) + I(2, 2) + l.mass_kg * l.p_LCom.normSqr();
+    if (!(I_axis > 1e-12 * scale) || scale == 0)
+      fail(source, "link '" + j.child + "' has no inertia about the axis of joint '" + j.name +
+                       "' and no mass beyond it (singular mass matrix): a point mass on the axis or a rod along it");
   }
   return desc;
 }
 
-HandDescription loadUrdfFile(const std::string& path) {
+HandDescription loadUrdfFile(const std::string& path, const UrdfOptions& options) {
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open URDF file");
   std::stringstream ss;
   ss << in.rdbuf();
-  return parseUrdfString(ss.str(), path, std::filesystem::path(path).parent_path().string());
+  return parseUrdfString(ss.str(), path, std::filesystem::path(path).parent_path().string(), options);
 }
 
 }  // namespace handsim

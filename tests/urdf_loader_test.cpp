@@ -112,14 +112,20 @@ TEST(UrdfLoader, NonPositiveMassNamesLinkAndElement) {
   EXPECT_NE(zero.find("mass"), std::string::npos) << zero;
 }
 
-TEST(UrdfLoader, NonPositiveDefiniteInertiaNamesLink) {
-  const std::string msg =
-      errorOf(arm(R"(<inertial><mass value="1"/><inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)"));
+TEST(UrdfLoader, NonPositiveDefiniteInertiaNamesLinkWhenStrict) {
+  UrdfOptions strict;
+  strict.inertia = InertiaPolicy::Strict;
+  std::string msg;
+  try {
+    parseUrdfString(arm(R"(<inertial><mass value="1"/><inertia ixx="1" ixy="2" ixz="0" iyy="1" iyz="0" izz="1"/></inertial>)"),
+                    "test.urdf", "", strict);
+  } catch (const ModelError& e) {
+    msg = e.what();
+  }
   EXPECT_NE(msg.find("link 'upper'"), std::string::npos) << msg;
   EXPECT_NE(msg.find("positive definite"), std::string::npos) << msg;
-  const std::string tri =
-      errorOf(arm(R"(<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="5"/></inertial>)"));
-  EXPECT_NE(tri.find("triangle"), std::string::npos) << tri;
+  // an unphysical tensor (triangle inequality): repaired by default (tests/inertia_repair_test.cpp)
+  EXPECT_EQ(errorOf(arm(R"(<inertial><mass value="1"/><inertia ixx="1" ixy="0" ixz="0" iyy="1" iyz="0" izz="5"/></inertial>)")), "");
 }
 
 TEST(UrdfLoader, LowerAboveUpperNamesJoint) {

@@ -18,11 +18,14 @@ std::shared_ptr<const HandDescription> handDescription(const Config& cfg) {
   static std::mutex mu;
   static std::map<std::string, std::shared_ptr<const HandDescription>> cache;
   std::lock_guard<std::mutex> lock(mu);
-  auto it = cache.find(cfg.hand.urdf);
+  const std::string key = cfg.hand.inertia + "|" + cfg.hand.urdf;
+  auto it = cache.find(key);
   if (it != cache.end()) return it->second;
   try {
-    auto d = std::make_shared<const HandDescription>(loadUrdfFile(cfg.hand.urdf));
-    cache[cfg.hand.urdf] = d;
+    UrdfOptions uo;
+    uo.inertia = inertiaPolicyFromName(cfg.hand.inertia);
+    auto d = std::make_shared<const HandDescription>(loadUrdfFile(cfg.hand.urdf, uo));
+    cache[key] = d;
     return d;
   } catch (const ModelError& e) {
     configFail(cfg, "hand.urdf", e.what());
