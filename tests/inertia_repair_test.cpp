@@ -39,9 +39,9 @@ SimTK::Vec3 dykstra(const SimTK::Vec3& l) {
 }
 
 SimTK::Mat33 diag(const SimTK::Vec3& d) {
-  SimTK::Mat33 D(0);
-  for (int i = 0; i < 3; ++i) D(i, i) = d[i];
-  return D;
+  return SimTK::Mat33(d[0], 0, 0,
+                      0, d[1], 0,
+                      0, 0, d[2]);
 }
 
 std::string arm(const std::string& inertia, const std::string& origin = "0 0 0") {
