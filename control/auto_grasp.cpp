@@ -61,15 +61,9 @@ AutoGraspController::AutoGraspController(const HandModel& model, const AutoGrasp
     if (!(m.torque_limit > 0))
       throw std::invalid_argument("auto-grasp: torque_limit of joint '" + j.name + "' must be > 0");
     motor_joint_.push_back(model.actuatedJoints()[a]);
-    lower_.push_back(j.has_limits ? j.lower : -INFINITY);
-    upper_.push_back(j.has_limits ? j.upper : INFINITY);
-  }
-  // engaged followers narrow their leader's range: lower_f <= m q_a + o <= upper_f (m > 0)
-  for (const JointInfo& j : joints) {
-    if (!j.coupled || !j.has_limits || !(j.multiplier > 0)) continue;
-    const int a = joints[j.leader].actuated_index;
-    lower_[a] = std::max(lower_[a], (j.lower - j.offset) / j.multiplier);
-    upper_[a] = std::min(upper_[a], (j.upper - j.offset) / j.multiplier);
+    const std::pair<double, double> range = motorRange(model, a);
+    lower_.push_back(range.first);
+    upper_.push_back(range.second);
   }
   clutch_of_motor_.assign(na, -1);
   for (const BreakawaySpec& b : opt_.breakaway) {
@@ -319,6 +313,31 @@ AutoGraspStatus AutoGraspController::status(const SimTK::State& s) const {
     st.clutches.push_back(b);
   }
   return st;
+}
+
+std::pair<double, double> motorRange(const HandModel& model, int motor) {
+  const std::vector<JointInfo>& joints = model.joints();
+  const int leader = model.actuatedJoints().at(static_cast<size_t>(motor));
+  const JointInfo& l = joints[leader];
+  double lo = l.has_limits ? l.lower : -INFINITY, hi = l.has_limits ? l.upper : INFINITY;
+  // coupled followers: lower_f <= m q + o <= upper_f, the bounds swap when m < 0
+  for (const JointInfo& j : joints) {
+    if (!j.coupled || j.leader != leader || !j.has_limits || j.multiplier == 0) continue;
+    const double a = (j.lower - j.offset) / j.multiplier, b = (j.upper - j.offset) / j.multiplier;
+    lo = std::max(lo, std::min(a, b));
+    hi = std::min(hi, std::max(a, b));
+  }
+  return {lo, hi};
+}
+
+double defaultClosingVelocity(double lo, double hi, double q0, double close_time_s) {
+  if (!(close_time_s > 0) || !std::isfinite(close_time_s))
+    throw std::invalid_argument("auto-grasp: close time must be finite and > 0");
+  if (!std::isfinite(lo) || !std::isfinite(hi)) return 0;
+  // toward the farther end: v = (q_far − q0) / T; none when both are equally far
+  const double to_hi = hi - q0, to_lo = q0 - lo;
+  if (std::abs(to_hi - to_lo) <= 1e-9 * (hi - lo)) return 0;
+  return (to_hi > to_lo ? to_hi : -to_lo) / close_time_s;
 }
 
 AutoGraspController& addAutoGrasp(HandModel& model, const AutoGraspOptions& options) {

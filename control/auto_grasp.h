@@ -34,6 +34,7 @@
 #include <functional>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "model/hand_model.h"
@@ -155,6 +156,20 @@ class AutoGraspController : public SimTK::Force::Custom::Implementation {
   // indices they allocate there); the Mode itself lives in each State.
   mutable SimTK::DiscreteVariableIndex mode_index_;
 };
+
+/// Range [lo, hi] of motor `motor`'s coordinate (its leader joint's q, rad | m)
+/// over which the leader and every joint coupled to it stay within their URDF
+/// limits: lower_f <= m q + o <= upper_f for each follower (bounds swap when
+/// m < 0); ±inf where unlimited. Throws std::out_of_range on a bad motor index.
+std::pair<double, double> motorRange(const HandModel& model, int motor);
+
+/// GraspIt!'s DOF closing velocity when the config gives none (rad/s | m/s): a
+/// motor starting at q0 in [lo, hi] closes toward the farther end of its range,
+/// reaching it in close_time_s: v = (q_far − q0) / T. 0 (the motor holds) when
+/// both ends are equally far (within 1e-9 of the range: a spread or abduction
+/// joint at its centre) or an end is infinite. Throws std::invalid_argument if
+/// close_time_s is not finite and > 0.
+double defaultClosingVelocity(double lo, double hi, double q0, double close_time_s);
 
 /// Adds the controller (constructed here) to model.forces(); returns it. Call before finalize().
 AutoGraspController& addAutoGrasp(HandModel& model, const AutoGraspOptions& options);

@@ -48,7 +48,10 @@ Section<HandConfig> handSection() {
 
 Section<InitialConfig> initialSection() {
   Section<InitialConfig> s;
-  s.numberMap("q_deg", &InitialConfig::q_rad, kDeg).numberMap("qdot_deg_per_s", &InitialConfig::u_rad_per_s, kDeg);
+  s.numberMap("q_deg", &InitialConfig::q_rad, kDeg)
+      .numberMap("qdot_deg_per_s", &InitialConfig::u_rad_per_s, kDeg)
+      .numberMap("q_mm", &InitialConfig::q_m, kMm)
+      .numberMap("qdot_mm_per_s", &InitialConfig::u_m_per_s, kMm);
   return s;
 }
 

@@ -51,6 +51,8 @@ struct PerJoint {
 struct InitialConfig {
   std::map<std::string, double> q_rad;         ///< config: q_deg, per actuated joint
   std::map<std::string, double> u_rad_per_s;   ///< config: qdot_deg_per_s
+  std::map<std::string, double> q_m;           ///< config: q_mm, per actuated prismatic joint
+  std::map<std::string, double> u_m_per_s;     ///< config: qdot_mm_per_s
 };
 
 struct TargetConfig {

@@ -516,3 +516,76 @@ TEST(GraspKind, BoxAndTheSameBoxAsAnOffsetMeshGiveTheSameGrasp) {
 
 }  // namespace
 }  // namespace handsim
+
+namespace handsim {
+namespace {
+
+// The leader's range over which it and its coupled followers stay inside their
+// URDF limits, by enumeration (a second method to motorRange's interval algebra).
+std::pair<double, double> enumeratedRange(const HandDescription& d, const std::string& leader) {
+  const JointSpec& l = d.joints[d.findJoint(leader)];
+  double lo = INFINITY, hi = -INFINITY;
+  const int n = 200000;
+  for (int i = 0; i <= n; ++i) {
+    const double q = l.lower + (l.upper - l.lower) * i / n;
+    bool ok = true;
+    for (const JointSpec& f : d.joints)
+      if (f.mimic.present && f.mimic.leader == leader) {
+        const double qf = f.mimic.multiplier * q + f.mimic.offset;
+        ok = ok && qf >= f.lower - 1e-12 && qf <= f.upper + 1e-12;
+      }
+    if (ok) lo = std::min(lo, q), hi = std::max(hi, q);
+  }
+  return {lo, hi};
+}
+
+}  // namespace
+
+// Issue 15: joints without a configured velocity close as GraspIt!'s DOFs do:
+// toward the farther end of the coupled range, reaching it in close_time_s;
+// the spread at its limit 0 opens toward 180°, so it is pinned at 0 in config.
+TEST(GraspKind, UnlistedMotorsCloseTowardTheFartherLimitInCloseTime) {
+  YAML::Node root = shipped();
+  root["grasp"]["auto_grasp"]["velocity_deg_per_s"] = YAML::Node(YAML::NodeType::Map);
+  root["grasp"]["auto_grasp"]["velocity_deg_per_s"]["f1_spread"] = 0;
+  root["grasp"]["auto_grasp"]["close_time_s"] = 2.0;
+  root["initial"]["q_deg"]["f2_j2"] = 10;
+  root["duration_s"] = 0.02;
+  const std::string out = tempDir("default_velocity");
+  ASSERT_TRUE(run(root, out).ok);
+  const json q = readJson(out + "/quality.json");
+  const HandDescription d = loadUrdfFile(test::urdf("barrett_bh8.urdf"));
+  // the enumeration grid's step bounds the range error; over 2 s that is the velocity's
+  const double tol = M_PI / 200000 / 2.0 * 2;
+  for (const auto& m : q["motors"]) {
+    const std::string j = m["joint"];
+    if (j == "f1_spread") {
+      EXPECT_EQ(m["closing_velocity_from"], "config");
+      EXPECT_EQ(m["closing_velocity"].get<double>(), 0.0);
+      continue;
+    }
+    const auto [lo, hi] = enumeratedRange(d, j);
+    const double q0 = j == "f2_j2" ? 10 * M_PI / 180 : 0;
+    const double expect = (hi - q0 > q0 - lo ? hi - q0 : lo - q0) / 2.0;
+    EXPECT_EQ(m["closing_velocity_from"], "default") << j;
+    EXPECT_NEAR(m["closing_velocity"].get<double>(), expect, tol) << j;
+    EXPECT_GT(m["closing_velocity"].get<double>(), 0) << j;  // flexion closes
+  }
+}
+
+TEST(GraspKind, PrismaticAndRevoluteUnitsAreNotMixed) {
+  {
+    YAML::Node r = shipped();
+    r["initial"]["q_mm"]["f1_j2"] = 3;
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("initial.q_mm.f1_j2: is not prismatic"), std::string::npos) << e;
+  }
+  {
+    YAML::Node r = shipped();
+    r["grasp"]["auto_grasp"]["velocity_mm_per_s"]["f2_j2"] = 3;
+    const std::string e = errorOf(r);
+    EXPECT_NE(e.find("grasp.auto_grasp.velocity_mm_per_s.f2_j2: is not prismatic"), std::string::npos) << e;
+  }
+}
+
+}  // namespace handsim

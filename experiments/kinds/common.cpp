@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <mutex>
+#include <tuple>
 
 #include "contact/link_contact_points.h"
 #include "experiments/csv_writer.h"
@@ -85,14 +86,33 @@ void checkJointLimits(const Config& cfg, const HandModel& model, const std::stri
                degText(q) + " is outside the joint limits [" + degText(j.lower) + ", " + degText(j.upper) + "]");
 }
 
+void checkJointUnits(const Config& cfg, const HandModel& model, const std::string& key, const std::string& name,
+                     bool prismatic_key) {
+  const std::string alt = prismatic_key ? "_deg" : "_mm";
+  const JointInfo& j = model.joints()[model.jointIndex(name)];
+  if ((j.type == JointType::Prismatic) != prismatic_key)
+    configFail(cfg, key + "." + name,
+               std::string("is ") + (prismatic_key ? "not prismatic" : "prismatic") + ": give it under the " + alt +
+                   " key (" + (prismatic_key ? "degrees" : "millimetres") + ")");
+}
+
 void initialActuatedState(const Config& cfg, const HandModel& model, SimTK::Vector& q0, SimTK::Vector& u0) {
   q0 = SimTK::Vector(model.numActuated(), 0.0);
   u0 = SimTK::Vector(model.numActuated(), 0.0);
-  for (const auto& [name, q] : cfg.initial.q_rad) {
-    q0[actuatedIndex(cfg, model, "initial.q_deg", name)] = q;
-    checkJointLimits(cfg, model, "initial.q_deg", name, q);
-  }
-  for (const auto& [name, u] : cfg.initial.u_rad_per_s) u0[actuatedIndex(cfg, model, "initial.qdot_deg_per_s", name)] = u;
+  // revolute in degrees, prismatic in millimetres (SI inside)
+  for (const auto& [key, map, prismatic] :
+       {std::tuple{"initial.q_deg", &cfg.initial.q_rad, false}, std::tuple{"initial.q_mm", &cfg.initial.q_m, true}})
+    for (const auto& [name, q] : *map) {
+      q0[actuatedIndex(cfg, model, key, name)] = q;
+      checkJointUnits(cfg, model, key, name, prismatic);
+      checkJointLimits(cfg, model, key, name, q);
+    }
+  for (const auto& [key, map, prismatic] : {std::tuple{"initial.qdot_deg_per_s", &cfg.initial.u_rad_per_s, false},
+                                            std::tuple{"initial.qdot_mm_per_s", &cfg.initial.u_m_per_s, true}})
+    for (const auto& [name, u] : *map) {
+      u0[actuatedIndex(cfg, model, key, name)] = u;
+      checkJointUnits(cfg, model, key, name, prismatic);
+    }
 }
 
 std::vector<ContactPointSpec> sampledContactPoints(const Config& cfg, const HandDescription& desc,

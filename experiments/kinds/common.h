@@ -37,7 +37,13 @@ int actuatedIndex(const Config& cfg, const HandModel& model, const std::string& 
 void checkJointLimits(const Config& cfg, const HandModel& model, const std::string& key, const std::string& name,
                       double q);
 
-/// initial.q_deg / qdot_deg_per_s as actuated q0, u0 (checked names and limits).
+/// Throws ConfigError naming key.name when a revolute joint is given under a
+/// millimetre key (prismatic_key) or a prismatic one under a degree key.
+void checkJointUnits(const Config& cfg, const HandModel& model, const std::string& key, const std::string& name,
+                     bool prismatic_key);
+
+/// initial.q_deg / qdot_deg_per_s (revolute) and q_mm / qdot_mm_per_s (prismatic)
+/// as actuated q0, u0 (checked names, units and limits).
 void initialActuatedState(const Config& cfg, const HandModel& model, SimTK::Vector& q0, SimTK::Vector& u0);
 
 /// contact_points: spheres on the URDF collision primitives of the listed links

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <set>
+#include <tuple>
 
 #include "contact/contact_object.h"
 #include "contact/friction_table.h"
@@ -26,7 +27,9 @@ struct GraspMaterials {
 };
 
 struct AutoGraspConfig {
-  std::map<std::string, double> velocity_rad_per_s;   ///< config: velocity_deg_per_s (actuated joints)
+  std::map<std::string, double> velocity_rad_per_s;   ///< config: velocity_deg_per_s (revolute actuated joints)
+  std::map<std::string, double> velocity_m_per_s;     ///< config: velocity_mm_per_s (prismatic actuated joints)
+  double close_time_s = 1;                            ///< joints not listed: defaultClosingVelocity over this time
   double kp_Nm_per_rad = 2, kd_Nms_per_rad = 0.05, torque_limit_Nm = 1, grip_torque_Nm = 0.2;
   std::vector<std::string> breakaway;                 ///< follower joints with a clutch
   double breakaway_torque_Nm = 0.3;
@@ -48,6 +51,8 @@ Section<GraspConfig> graspSection() {
   using A = AutoGraspConfig;
   Section<A> a;
   a.numberMap("velocity_deg_per_s", &A::velocity_rad_per_s, kDeg)
+      .numberMap("velocity_mm_per_s", &A::velocity_m_per_s, 1e-3)
+      .num("close_time_s", &A::close_time_s, 1, Check::Positive)
       .num("kp_Nm_per_rad", &A::kp_Nm_per_rad, 2, Check::NonNegative)
       .num("kd_Nms_per_rad", &A::kd_Nms_per_rad, 0.05, Check::NonNegative)
       .num("torque_limit_Nm", &A::torque_limit_Nm, 1, Check::Positive)
@@ -55,9 +60,6 @@ Section<GraspConfig> graspSection() {
       .names("breakaway", &A::breakaway)
       .num("breakaway_torque_Nm", &A::breakaway_torque_Nm, 0.3, Check::NonNegative)
       .optNum("reverse_at_s", &A::reverse_at_s, Check::Positive);
-  a.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, A& c) {
-    if (c.velocity_rad_per_s.empty()) r.fail(n, p + ".velocity_deg_per_s", "required: joint: closing velocity");
-  });
   Section<GraspConfig> s;
   s.sub("materials", &GraspConfig::materials, m)
       .choice("friction", &GraspConfig::friction, "table", {"table", "object"})
@@ -74,6 +76,8 @@ struct GraspRun : ExperimentRun {
   std::unique_ptr<ContactModel> contacts;
   AutoGraspController* grasp = nullptr;
   std::vector<std::string> point_link, motors, link_names;
+  std::vector<std::string> velocity_from;  // per motor: "config" or "default" (defaultClosingVelocity)
+  std::vector<double> velocity;            // per motor: closing velocity (rad/s | m/s)
   std::vector<double> point_mu;
   double max_radius_m = 0;               // rho: largest COG-to-surface distance
   Eigen::Vector3d p_OCog{0, 0, 0};       // centre of mass of the object in O
@@ -119,18 +123,29 @@ std::function<double(const std::string&)> frictionOf(const Config& cfg, const Ha
   };
 }
 
-AutoGraspOptions autoGraspOptions(const Config& cfg, GraspRun& run) {
+// Each motor's closing velocity: the config's (deg/s revolute, mm/s prismatic) or GraspIt!'s default.
+AutoGraspOptions autoGraspOptions(const Config& cfg, GraspRun& run, const SimTK::Vector& q0) {
   const AutoGraspConfig& a = cfg.ownAs<GraspConfig>().auto_grasp;
   AutoGraspOptions ao;
   ao.motors.resize(run.motors.size());
-  for (auto& m : ao.motors) {
+  run.velocity_from.assign(run.motors.size(), "default");
+  for (size_t k = 0; k < ao.motors.size(); ++k) {
+    AutoGraspMotor& m = ao.motors[k];
     m.kp = a.kp_Nm_per_rad;
     m.kd = a.kd_Nms_per_rad;
     m.torque_limit = a.torque_limit_Nm;
     m.grip_torque = a.grip_torque_Nm;
+    const std::pair<double, double> range = motorRange(*run.plant, static_cast<int>(k));
+    m.velocity = defaultClosingVelocity(range.first, range.second, q0[static_cast<int>(k)], a.close_time_s);
   }
-  for (const auto& [name, v] : a.velocity_rad_per_s)
-    ao.motors[actuatedIndex(cfg, *run.plant, "grasp.auto_grasp.velocity_deg_per_s", name)].velocity = v;
+  for (const auto& [key, map, prismatic] : {std::tuple{"grasp.auto_grasp.velocity_deg_per_s", &a.velocity_rad_per_s, false},
+                                            std::tuple{"grasp.auto_grasp.velocity_mm_per_s", &a.velocity_m_per_s, true}})
+    for (const auto& [name, v] : *map) {
+      const int k = actuatedIndex(cfg, *run.plant, key, name);
+      checkJointUnits(cfg, *run.plant, key, name, prismatic);
+      ao.motors[k].velocity = v;
+      run.velocity_from[k] = "config";
+    }
   for (const std::string& f : a.breakaway) ao.breakaway.push_back({f, a.breakaway_torque_Nm});
   ao.reverse_at_s = a.reverse_at_s ? *a.reverse_at_s : INFINITY;
   const GraspRun* rp = &run;
@@ -141,6 +156,7 @@ AutoGraspOptions autoGraspOptions(const Config& cfg, GraspRun& run) {
         for (size_t l = 0; l < rp->link_names.size(); ++l)
           if (rp->link_names[l] == rp->point_link[i]) in_contact[l] = true;
   };
+  for (const AutoGraspMotor& m : ao.motors) run.velocity.push_back(m.velocity);
   return ao;
 }
 
@@ -180,17 +196,17 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
   const ContactObjectSpec obj = toContactObjectSpec(cfg.objects[0]);
   run->max_radius_m = objectMaxRadius(obj);
   run->p_OCog = eig(objectCenterOfMass(obj));
+  SimTK::Vector q0, u0;
+  initialActuatedState(cfg, model, q0, u0);
   try {
     run->contacts = std::make_unique<ContactModel>(model, std::vector<ContactObjectSpec>{obj}, points,
                                                    contactOptions(cfg.contact_model));
-    run->grasp = &addAutoGrasp(model, autoGraspOptions(cfg, *run));
+    run->grasp = &addAutoGrasp(model, autoGraspOptions(cfg, *run, q0));
   } catch (const std::invalid_argument& e) {
     configFail(cfg, run->grasp ? "grasp.auto_grasp" : "objects.0", e.what());
   }
   model.finalize();
   run->s0 = model.makeState();
-  SimTK::Vector q0, u0;
-  initialActuatedState(cfg, model, q0, u0);
   setActuatedQ(model, run->s0, q0);
   setActuatedU(model, run->s0, u0);
   model.system().realize(run->s0, SimTK::Stage::Velocity);
@@ -327,7 +343,8 @@ ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsRe
   for (size_t a = 0; a < st.motors.size(); ++a) {
     const MotorStatus& m = st.motors[a];
     mj.push_back({{"joint", run.motors[a]}, {"stopped", m.mode == MotorMode::Stopped}, {"stop_time_s", timeOrNull(m.stop_time_s)},
-                  {"stopped_by_link", m.stopped_by_link >= 0 ? run.link_names[m.stopped_by_link] : ""}});
+                  {"stopped_by_link", m.stopped_by_link >= 0 ? run.link_names[m.stopped_by_link] : ""},
+                  {"closing_velocity", run.velocity[a]}, {"closing_velocity_from", run.velocity_from[a]}});
   }
   qj["motors"] = mj;
   return qj;
@@ -368,7 +385,7 @@ class GraspKind : public ExperimentKind {
   }
   std::shared_ptr<const KindConfig> parseOwn(const ConfigReader& r, const YAML::Node& section,
                                              YAML::Node& record) const override {
-    if (!section) r.fail(YAML::Node(), "grasp", "required section for kind 'grasp' (grasp.auto_grasp.velocity_deg_per_s)");
+    if (!section) r.fail(YAML::Node(), "grasp", "required section for kind 'grasp' (grasp.auto_grasp)");
     auto c = std::make_shared<GraspConfig>();
     record = graspSection().parse(r, section, "grasp", *c);
     return c;
