@@ -266,3 +266,30 @@ TEST(ExperimentsRun, WallBoxAndMeshBlockGiveTheSameImpact) {
   EXPECT_NEAR(mesh.metric("peak_fn_N"), box.metric("peak_fn_N"), kSameImpactRelTol * box.metric("peak_fn_N"));
   EXPECT_NEAR(mesh.metric("t_peak_s"), box.metric("t_peak_s"), 1e-9);
 }
+
+// Issue 15: hand.inertia reaches the loader; a repaired inertia is recorded in meta.json.
+TEST(ExperimentsRun, HandInertiaPolicyRepairsAndRecordsOrRefuses) {
+  const std::string dir = test::freshDir("vendor_inertia");
+  const std::string urdf = test::writeText(dir + "/v.urdf", R"(<robot name="v"><link name="base"/>
+    <joint name="j1" type="revolute"><parent link="base"/><child link="l1"/><axis xyz="0 1 0"/>
+      <limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+    <link name="l1"><inertial><origin xyz="0.03 0 0"/><mass value="0.1"/>
+      <inertia ixx="1e-5" ixy="0" ixz="0" iyy="1e-5" iyz="0" izz="2.4e-5"/></inertial></link></robot>)");
+  YAML::Node root = YAML::Load("kind: trajectory\nhand: {urdf: v.urdf}\ncontroller: {kind: none}\nduration_s: 0.01\n"
+                               "sample_interval_s: 0.005\n");
+  const RunOutcome oc = runExperiment(parseConfig(root, dir + "/cfg.yaml"), dir + "/out");
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  const auto meta = nlohmann::json::parse(test::slurp(dir + "/out/meta.json"));
+  ASSERT_EQ(meta["hand_warnings"].size(), 1u);
+  EXPECT_NE(meta["hand_warnings"][0].get<std::string>().find("link 'l1'"), std::string::npos);
+  EXPECT_EQ(meta["config"]["hand"]["inertia"], "repair");
+  root["hand"]["inertia"] = "strict";
+  try {
+    runExperiment(parseConfig(root, dir + "/cfg.yaml"), dir + "/out2");
+    FAIL() << "strict accepted " << urdf;
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("hand.urdf"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("triangle"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(dir + "/out2"));
+}
