@@ -60,6 +60,7 @@ int doRun(const Args& a) {
   std::cout << "run: " << cfg.kind << " " << oc.status << " at t = " << oc.t_end_s << " s"
             << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
   for (const auto& [name, v] : oc.metrics.items()) std::cout << "  " << name << " = " << v.dump() << "\n";
+  if (!oc.verdict.empty()) std::cout << "  " << oc.verdict << "\n";
   const std::string plot_cmd = cfg.experiment->plotCommand(out);
   if (a.do_plot && cfg.output.plots && !plot_cmd.empty() && plot(plot_cmd) != 0) return 2;
   return oc.ok ? 0 : 3;

@@ -128,6 +128,7 @@ ordered_json metaJson(const Config& cfg, const RunOptions& options, const RunOut
   if (!out.ok) meta["last_good_state"] = last_good;
   meta["integrator"] = integratorJson(cfg, sim.stats);
   meta["metrics"] = out.metrics;
+  if (!res.verdict.empty()) meta["verdict"] = res.verdict;
   // what the URDF loader accepted with a change (repaired inertias, skipped meshes)
   if (!hand_warnings.empty()) meta["hand_warnings"] = hand_warnings;
   for (const auto& [k, v] : res.meta.items()) meta[k] = v;
@@ -189,6 +190,7 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   RunResults res;
   run->finish(last, res);
   out.metrics = res.metrics;
+  out.verdict = res.verdict;
   ordered_json files;
   files["trajectory.csv"] = fs::path(traj).filename().string();
   for (const auto& [name, content] : res.files) {

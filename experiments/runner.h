@@ -23,6 +23,7 @@ struct RunOutcome {
   std::string reason;     ///< why it failed
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();  ///< the kind's metrics (null: not defined)
   double wall_time_s = 0;
+  std::string verdict;    ///< the kind's one-line verdict (RunResults::verdict), "" if none
   /// Metric `name` (NaN when null or absent).
   double metric(const std::string& name) const;
 };

@@ -309,6 +309,27 @@ ordered_json numberOrNull(double v) { return std::isfinite(v) ? ordered_json(v) 
 // auto-grasp times: < 0 means "never happened"
 ordered_json timeOrNull(double t_s) { return t_s >= 0 && std::isfinite(t_s) ? ordered_json(t_s) : ordered_json(nullptr); }
 
+// Why the final grasp is, or is not, force closure, in one line for the user.
+std::string graspVerdict(const GwsResult& q, const ordered_json& contacts, const std::set<std::string>& links) {
+  std::string on;
+  for (const auto& l : links) on += (on.empty() ? "" : ", ") + l;
+  const std::string n = std::to_string(contacts.size()) + " contacts";
+  if (q.force_closure)
+    return "force closure: " + n + " on " + on + ", epsilon = " + formatDouble(q.epsilon) + ", volume = " + formatDouble(q.volume);
+  if (contacts.empty())
+    return "not force closure: the hand closed without touching the object (check objects.0.position_mm, the "
+           "closing velocities and grasp.auto_grasp.close_time_s against duration_s)";
+  if (q.affine_rank < 6)
+    return "not force closure: the " + n + " on " + on + " span only " + std::to_string(q.affine_rank) +
+           " of the 6 wrench dimensions (" + q.degenerate_reason + "); the object can move freely in the rest";
+  const Wrench6& w = q.worst_direction;
+  std::string wt;
+  for (int i = 0; i < 6; ++i) wt += (i ? ", " : "") + formatDouble(std::round(w[i] * 1e3) / 1e3);
+  return "not force closure: the " + n + " on " + on + " cannot resist the wrench direction (" + wt +
+         ") (force, torque / rho in the object frame; the origin lies " + formatDouble(-q.min_facet_margin) +
+         " outside the grasp wrench space): a contact opposing it is missing";
+}
+
 // quality.json: the final grasp, its contacts, clutches and motors.
 ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsResult& q) {
   std::vector<int> which;
@@ -370,6 +391,7 @@ void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
                  {"min_facet_margin", numberOrNull(q.min_facet_margin)}, {"num_contacts", qj["contacts"].size()},
                  {"links_in_contact", links.size()}, {"breakaways", breakaways}, {"first_breakaway_s", numberOrNull(first)}};
   out.meta["contact_points"] = contacts->numPoints();
+  out.verdict = graspVerdict(q, qj["contacts"], links);
   out.files.emplace_back("quality.json", qj.dump(2) + "\n");
   out.files.emplace_back("gws_force.json",
                          polytopeJson(forceSpaceSlice(gws), "force space at zero torque (f per unit normal force)").dump() + "\n");
