@@ -291,4 +291,68 @@ SimTK::MassProperties convexMeshMassProperties(const ConvexMesh& mesh, double ma
   return SimTK::MassProperties(mass_kg, mesh.centroid_O, mass_kg * mesh.unit_inertia_O);
 }
 
+std::vector<ObjGroup> readObjGroups(const std::string& path, double scale_to_m) {
+  if (lowerExtension(path) != ".obj") meshError(path, "groups are read from OBJ files only (expected .obj)");
+  // the vertex checks (scale, file, v lines, at least one vertex) are readMeshVertices'
+  const std::vector<SimTK::Vec3> all = readMeshVertices(path, scale_to_m);
+  std::ifstream in(path);
+  if (!in) meshError(path, "cannot read");
+  std::vector<ObjGroup> groups(1);
+  std::vector<std::vector<char>> used(1);   // per group: vertex k already listed
+  size_t v_seen = 0;                        // `v` lines read so far (relative indices count back from here)
+  bool any_face = false;
+  std::string text;
+  int line = 0;
+  while (std::getline(in, text)) {
+    ++line;
+    const size_t hash = text.find('#');
+    if (hash != std::string::npos) text.erase(hash);
+    std::istringstream ss(text);
+    std::string head;
+    if (!(ss >> head)) continue;
+    if (head == "v") {
+      ++v_seen;
+    } else if (head == "o" || head == "g") {
+      // a new group: the rest of the line is its name
+      std::string name, word;
+      while (ss >> word) name += (name.empty() ? "" : " ") + word;
+      groups.push_back({name, line, {}});
+      used.emplace_back();
+    } else if (head == "f") {
+      std::vector<std::string> tokens;
+      for (std::string t; ss >> t;) tokens.push_back(t);
+      if (tokens.size() < 3) lineError(path, line, "expected 'f v1 v2 v3 ...' (>= 3 vertices), got " + std::to_string(tokens.size()));
+      any_face = true;
+      for (const std::string& t : tokens) {
+        // i, i/t, i//n, i/t/n: the vertex index is the part before the first '/'
+        const std::string idx = t.substr(0, t.find('/'));
+        long i = 0;
+        size_t n_used = 0;
+        try {
+          i = std::stol(idx, &n_used);
+        } catch (const std::exception&) {
+          n_used = 0;
+        }
+        if (idx.empty() || n_used != idx.size()) lineError(path, line, "expected a vertex index, got '" + t + "'");
+        // 1-based absolute, or relative to the last v line read (-1: that one)
+        const long k = i > 0 ? i - 1 : static_cast<long>(v_seen) + i;
+        if (i == 0 || k < 0 || k >= static_cast<long>(v_seen))
+          lineError(path, line, "vertex index " + idx + " out of range (" + std::to_string(v_seen) + " vertices read so far)");
+        std::vector<char>& u = used.back();
+        if (u.size() < all.size()) u.resize(all.size(), 0);
+        if (!u[static_cast<size_t>(k)]) {
+          u[static_cast<size_t>(k)] = 1;
+          groups.back().vertices.push_back(all[static_cast<size_t>(k)]);
+        }
+      }
+    }
+  }
+  if (in.bad()) meshError(path, "read error");
+  if (!any_face) return {ObjGroup{"", 0, all}};
+  std::vector<ObjGroup> out;
+  for (ObjGroup& g : groups)
+    if (!g.vertices.empty()) out.push_back(std::move(g));
+  return out;
+}
+
 }  // namespace handsim

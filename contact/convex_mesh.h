@@ -71,4 +71,25 @@ double meshPlaneDistance(const ConvexMesh& mesh, const SimTK::Vec3& p_O, int* pl
 /// of mass centroid_O and inertia m · unit_inertia_O (kg, m, kg m²).
 SimTK::MassProperties convexMeshMassProperties(const ConvexMesh& mesh, double mass_kg);
 
+/// One `o` / `g` group of a Wavefront OBJ file: its name and the vertices its
+/// faces reference (m, scaled, in order of first reference, each once).
+struct ObjGroup {
+  std::string name;                   ///< the `o` / `g` line's name ("" before any o/g line)
+  int line = 0;                       ///< 1-based line of the `o` / `g` statement (0: none)
+  std::vector<SimTK::Vec3> vertices;  ///< p = scale_to_m · (x, y, z) of the referenced `v` lines
+};
+
+/// The groups of an OBJ file: an `o name` or `g name` line starts a group; the
+/// faces (`f` lines) after it belong to it; faces before any o/g line form an
+/// unnamed group. Face vertex tokens `i`, `i/t`, `i//n`, `i/t/n`: i > 0 is the
+/// i-th `v` line of the file, i < 0 is relative (−1: the last `v` line read so
+/// far). Groups without faces are dropped (an `o` followed by a `g`, say); a
+/// file without any `f` line is one group of all its vertices (as
+/// readMeshVertices). So a file with no o/g line or a single group gives one
+/// group. Throws std::invalid_argument naming the file (and line) on: what
+/// readMeshVertices refuses (extension other than .obj, missing file, bad `v`
+/// line, no vertices, bad scale), an `f` line with fewer than 3 vertices, a
+/// malformed index, index 0 or one outside the vertices read so far.
+std::vector<ObjGroup> readObjGroups(const std::string& path, double scale_to_m);
+
 }  // namespace handsim

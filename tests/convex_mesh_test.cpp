@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstring>
@@ -295,6 +296,66 @@ TEST(ConvexMesh, FreeMeshObjectHasItsCentreOfMassOffTheOrigin) {
   // central inertia = I_O − m (|c|² 1 − c cᵀ) is positive definite
   const SimTK::Inertia central = mp.calcCentralInertia();
   for (int i = 0; i < 3; ++i) EXPECT_GT(central.getMoments()[i], 0);
+}
+
+// OBJ groups (readObjGroups): the vertices each o/g group's faces reference.
+std::vector<SimTK::Vec3> sortedMm(std::vector<SimTK::Vec3> v) {
+  for (SimTK::Vec3& p : v) p = SimTK::Vec3(std::round(p[0] * 1e3), std::round(p[1] * 1e3), std::round(p[2] * 1e3));
+  std::sort(v.begin(), v.end(), [](const SimTK::Vec3& a, const SimTK::Vec3& b) {
+    return std::lexicographical_compare(&a[0], &a[0] + 3, &b[0], &b[0] + 3);
+  });
+  return v;
+}
+
+std::vector<SimTK::Vec3> boxCornersMm(double x0, double x1, double y0, double y1, double z0, double z1) {
+  std::vector<SimTK::Vec3> c;
+  for (double x : {x0, x1})
+    for (double y : {y0, y1})
+      for (double z : {z0, z1}) c.push_back({x * 1e-3, y * 1e-3, z * 1e-3});
+  return sortedMm(c);
+}
+
+TEST(ConvexMesh, ObjGroupsCollectTheVerticesOfTheirFaces) {
+  // tests/data/meshes/lshape_two_groups.obj: absolute, i/t/n, i//n and negative indices,
+  // an `o` line without faces (dropped) and a vertex no face uses (in no group)
+  const std::vector<ObjGroup> g = readObjGroups(kMeshDir + "lshape_two_groups.obj", 1e-3);
+  ASSERT_EQ(g.size(), 2u);
+  EXPECT_EQ(g[0].name, "foot");
+  EXPECT_EQ(g[1].name, "post");
+  EXPECT_EQ(g[0].line, 6);
+  EXPECT_EQ(sortedMm(g[0].vertices), boxCornersMm(0, 60, -10, 10, 0, 20));
+  EXPECT_EQ(sortedMm(g[1].vertices), boxCornersMm(0, 20, -10, 10, 20, 60));
+  // a file without o/g lines, or without faces, is one group; readMeshVertices is unchanged
+  const std::vector<ObjGroup> one = readObjGroups(kMeshDir + "box_20x30x40.obj", 1e-3);
+  ASSERT_EQ(one.size(), 1u);
+  EXPECT_EQ(sortedMm(one[0].vertices), sortedMm(readMeshVertices(kMeshDir + "box_20x30x40.obj", 1e-3)));
+  EXPECT_EQ(readMeshVertices(kMeshDir + "lshape_two_groups.obj", 1e-3).size(), 17u);
+}
+
+TEST(ConvexMesh, BadObjFacesNameTheFileAndLine) {
+  auto errorOfText = [](const std::string& name, const std::string& text) {
+    const std::string path = tempPath(name);
+    std::ofstream(path) << text;
+    try {
+      readObjGroups(path, 1e-3);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const std::string cube = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\n";
+  std::string e = errorOfText("zero.obj", cube + "g a\nf 0 1 2\n");
+  EXPECT_NE(e.find("zero.obj:6: vertex index 0 out of range"), std::string::npos) << e;
+  e = errorOfText("far.obj", cube + "f 1 2 5\n");
+  EXPECT_NE(e.find("far.obj:5: vertex index 5 out of range (4 vertices"), std::string::npos) << e;
+  e = errorOfText("back.obj", cube + "f -1 -2 -5\n");
+  EXPECT_NE(e.find("back.obj:5: vertex index -5 out of range"), std::string::npos) << e;
+  e = errorOfText("two.obj", cube + "f 1 2\n");
+  EXPECT_NE(e.find("two.obj:5: expected 'f v1 v2 v3 ...'"), std::string::npos) << e;
+  e = errorOfText("word.obj", cube + "f 1 x/2 3\n");
+  EXPECT_NE(e.find("word.obj:5: expected a vertex index, got 'x/2'"), std::string::npos) << e;
+  e = errorOfText("not_obj.stl", cube);
+  EXPECT_NE(e.find("OBJ files only"), std::string::npos) << e;
 }
 
 }  // namespace
