@@ -6,11 +6,15 @@
 // normal +z_O. Box: centred at O, axes along O. Sphere: centre O. Cylinder:
 // axis z_O, centred at O. Convex mesh: the hull of a mesh file's vertices in
 // the file's frame (scaled to m) = O (contact/convex_mesh.h); its centre of mass
-// need not be at O. A fixed object sits at X_WO; a free one is a
-// MobilizedBody::Free (body frame = O) starting at X_WO.
+// need not be at O. Union: one rigid body made of convex parts (box, sphere,
+// cylinder, convex mesh), part P at X_OP in O, each part in its own frame P as
+// above (a non-convex object, e.g. a phone handset: seed 000 §4.1). A fixed
+// object sits at X_WO; a free one is a MobilizedBody::Free (body frame = O)
+// starting at X_WO.
 #pragma once
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "contact/convex_mesh.h"
 
@@ -19,9 +23,9 @@
 
 namespace handsim {
 
-enum class ObjectShape { HalfSpace, Box, Sphere, Cylinder, ConvexMesh };
+enum class ObjectShape { HalfSpace, Box, Sphere, Cylinder, ConvexMesh, Union };
 
-/// "halfspace" (alias "wall", "plane"), "box", "sphere", "cylinder", "mesh" -> shape.
+/// "halfspace" (alias "wall", "plane"), "box", "sphere", "cylinder", "mesh", "union" -> shape.
 /// Throws std::invalid_argument naming the unknown shape and the accepted names.
 ObjectShape objectShapeFromName(const std::string& name);
 const char* objectShapeName(ObjectShape shape);
@@ -35,6 +39,18 @@ struct ContactMaterial {
   double mu_dynamic = 0.2;           ///< Coulomb, sliding
 };
 
+/// One convex part of a Union object: its shape (Box, Sphere, Cylinder or
+/// ConvexMesh), sizes as in ContactObjectSpec, and its pose X_OP in the object
+/// frame O (the part's own frame P is the shape frame described above).
+struct ContactObjectPart {
+  ObjectShape shape = ObjectShape::Box;
+  SimTK::Transform X_OP;                 ///< part frame P in the object frame O
+  SimTK::Vec3 box_half_extents_m{0.01};  ///< box: half edge lengths along x_P, y_P, z_P
+  double radius_m = 0.01;                ///< sphere, cylinder
+  double cylinder_half_length_m = 0.01;  ///< cylinder: half length along z_P
+  std::shared_ptr<const ConvexMesh> mesh;  ///< ConvexMesh: the hull in P
+};
+
 struct ContactObjectSpec {
   std::string name;
   ObjectShape shape = ObjectShape::HalfSpace;
@@ -43,15 +59,23 @@ struct ContactObjectSpec {
   double radius_m = 0.01;                ///< sphere, cylinder
   double cylinder_half_length_m = 0.01;  ///< cylinder: half length along z_O
   std::shared_ptr<const ConvexMesh> mesh;  ///< ConvexMesh: the hull in O (immutable, shared)
+  std::vector<ContactObjectPart> parts;  ///< Union: its convex parts (>= 1); other shapes ignore it
   ContactMaterial material;
   bool free = false;                     ///< false: welded to Ground; true: MobilizedBody::Free
   double mass_kg = 0.1;                  ///< free objects: mass (uniform solid of the shape)
 };
 
+/// Volume of a part's solid (m³): 8 hx hy hz (box), 4/3 π R³ (sphere),
+/// 2 π R² H (cylinder, H half length), the hull volume (ConvexMesh). Throws
+/// std::invalid_argument for another shape.
+double partVolume(const ContactObjectPart& part);
+
 /// Throws std::invalid_argument naming the object and the key on: empty name,
 /// negative stiffness or damping, negative friction or mu_static < mu_dynamic,
 /// non-positive sizes, a free half-space, non-positive mass of a free object,
-/// a ConvexMesh without a mesh (null pointer or no planes).
+/// a ConvexMesh without a mesh (null pointer or no planes); a Union without
+/// parts, with a part that is a half-space or a union (no nested unions), or
+/// with an invalid part (the message names "part K" and the key).
 void validateObject(const ContactObjectSpec& spec);
 
 /// Wall helper: a fixed half-space through point p_W with outward normal n_W
@@ -75,19 +99,39 @@ struct SurfaceQuery {
 /// (s = 0) and the penetration depth −s (all the spring-damper law uses) are
 /// therefore exact for penetrations shallower than the distance to the
 /// nearest other face plane.
+/// Union (CSG union of the parts): s(p) = min_K s_K(p_P) with p_P = X_PO p_O,
+/// n = R_OP n_K of the minimising part K (first one on ties). Outside every
+/// part s is the exact Euclidean distance wherever each part's own s is exact
+/// (box, sphere, cylinder; a mesh part in its face regions). Inside, s is an
+/// upper bound of the true signed distance: −s is the deepest single part's
+/// penetration, and the true penetration of the union (distance to the union's
+/// surface) is at least that; the two agree where the deepest part's nearest
+/// face is on the union's surface (not buried in another part).
 SurfaceQuery surfaceQuery(const ContactObjectSpec& spec, const SimTK::Vec3& p_O);
 
 /// Uniform-solid mass properties of a (free) object about its origin O (kg, m,
 /// kg m²): centre of mass objectCenterOfMass(spec), inertia about O.
+/// Union: part K gets m_K = m V_K / Σ V (partVolume; a volume shared by two
+/// overlapping parts is counted in each, so the density is uniform only for
+/// disjoint parts), its own uniform-solid mass properties moved from P to O
+/// (MassProperties::calcTransformedMassProps, the parallel-axis theorem), then
+/// m = Σ m_K, c = Σ m_K c_K / m, I_O = Σ I_K,O (all about the one point O).
+/// Throws std::invalid_argument for a half-space.
 SimTK::MassProperties objectMassProperties(const ContactObjectSpec& spec);
 
 /// Centre of mass of the uniform solid in O (m): O itself for box, sphere and
-/// cylinder, the hull centroid for a ConvexMesh. Throws for a half-space.
+/// cylinder, the hull centroid for a ConvexMesh, Σ V_K c_K / Σ V_K for a Union
+/// (the combined centre of objectMassProperties). Throws for a half-space.
 SimTK::Vec3 objectCenterOfMass(const ContactObjectSpec& spec);
 
 /// Largest distance from the centre of mass to the surface (m), GraspIt!'s
 /// torque scale ρ: |h| (box), R (sphere), √(R² + H²) (cylinder), the largest
-/// centroid-to-vertex distance (ConvexMesh). Throws for a half-space.
+/// centroid-to-vertex distance (ConvexMesh). Union: with g = the combined
+/// centre of mass in each part's frame P, the largest over the parts of
+/// max over the 8 corners |corner − g| (box), |g| + R (sphere),
+/// √((ρ_g + R)² + (|z_g| + H)²) (cylinder: the farther rim circle, ρ_g the
+/// distance of g from the axis), max over the hull vertices |v − g| (mesh).
+/// Throws for a half-space.
 double objectMaxRadius(const ContactObjectSpec& spec);
 
 /// Where an object lives once added to a model.
