@@ -45,7 +45,7 @@ controller:
     length_scale: 1.0
 objects:                       # rigid objects (optional)
   - name: wall
-    shape: half_space          # half_space | box | sphere | cylinder | mesh
+    shape: half_space          # half_space | box | sphere | cylinder | mesh | union
     fixed: true                # false: a free body (not for half_space), needs mass_kg
     position_mm: [80, 0, 0]
     normal: [-1, 0, 0]         # half_space: outward normal (towards the hand)
@@ -55,6 +55,12 @@ objects:                       # rigid objects (optional)
     length_mm: 0               # cylinder (along its z)
     # mesh_file: ../data/meshes/box_70x50x120_corner.obj   # shape mesh: OBJ/STL, convex hull of its vertices
     # mesh_scale_to_m: 0.001   # shape mesh: file units to metres (0.001: file in mm)
+    # parts:                   # shape union: convex parts of one rigid body, each posed in the object frame
+    #   - {shape: box, position_mm: [0, 0, 0], rpy_deg: [0, 0, 0], size_mm: [130, 30, 28]}
+    #   - {shape: cylinder, position_mm: [90, 0, -22], radius_mm: 20, length_mm: 30}
+    #   # part keys: shape (box | sphere | cylinder | mesh), position_mm, rpy_deg, size_mm,
+    #   # radius_mm, length_mm, mesh_file, mesh_scale_to_m. A shape-mesh OBJ with several
+    #   # o/g groups is a union too: one convex part per group.
     mass_kg: 0
     stiffness_N_per_m: 1.0e5   # Ke (seed 002 eq. 11)
     damping_N_s_per_m: 0       # Be

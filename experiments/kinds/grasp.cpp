@@ -167,7 +167,7 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
   auto run = std::make_unique<GraspRun>();
   run->gc = &cfg.ownAs<GraspConfig>();
   if (cfg.objects.size() != 1) configFail(cfg, "objects", "kind grasp: exactly one object expected");
-  if (cfg.objects[0].shape == "half_space") configFail(cfg, "objects.0.shape", "kind grasp: a solid (box, sphere, cylinder, mesh)");
+  if (cfg.objects[0].shape == "half_space") configFail(cfg, "objects.0.shape", "kind grasp: a solid (box, sphere, cylinder, mesh, union)");
   if (cfg.integrator.name != "cvode")
     configFail(cfg, "integrator.name", "kind grasp needs root finding (contact onset, breakaway): use cvode");
   const auto desc = handDescription(cfg);
