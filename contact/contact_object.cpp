@@ -12,21 +12,19 @@ std::string objectLabel(const ContactObjectSpec& spec) {
   return "contact object '" + spec.name + "'";
 }
 
-void requirePositive(const ContactObjectSpec& spec, const char* key, double value) {
+void requirePositive(const std::string& label, const char* key, double value) {
   if (!(value > 0))
-    throw std::invalid_argument(objectLabel(spec) + ": " + key + " must be > 0, got " +
-                                std::to_string(value));
+    throw std::invalid_argument(label + ": " + key + " must be > 0, got " + std::to_string(value));
+}
+
+void requirePositive(const ContactObjectSpec& spec, const char* key, double value) {
+  requirePositive(objectLabel(spec), key, value);
 }
 
 void requireNonNegative(const ContactObjectSpec& spec, const char* key, double value) {
   if (!(value >= 0))
     throw std::invalid_argument(objectLabel(spec) + ": " + key + " must be >= 0, got " +
                                 std::to_string(value));
-}
-
-void requirePositive(const std::string& label, const char* key, double value) {
-  if (!(value > 0))
-    throw std::invalid_argument(label + ": " + key + " must be > 0, got " + std::to_string(value));
 }
 
 // The size checks of one convex solid G (a ContactObjectSpec or a ContactObjectPart).

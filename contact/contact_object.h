@@ -66,8 +66,8 @@ struct ContactObjectSpec {
 };
 
 /// Volume of a part's solid (m³): 8 hx hy hz (box), 4/3 π R³ (sphere),
-/// 2 π R² H (cylinder, H half length), the hull volume (ConvexMesh). Throws
-/// std::invalid_argument for another shape.
+/// 2 π R² H (cylinder, H half length), the hull volume (ConvexMesh; 0 without
+/// a mesh). Throws std::invalid_argument for another shape.
 double partVolume(const ContactObjectPart& part);
 
 /// Throws std::invalid_argument naming the object and the key on: empty name,
