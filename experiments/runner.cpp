@@ -148,8 +148,10 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
 
   // time; q, q̇ of every moving joint; then the kind's columns
   std::vector<std::string> header{"time_s"};
-  for (int j : moving) header.push_back(model.joints()[j].name + "_q_rad");
-  for (int j : moving) header.push_back(model.joints()[j].name + "_qdot_rad_per_s");
+  // units by joint type: rad (revolute, continuous) or m (prismatic)
+  auto prismatic = [&](int j) { return model.joints()[j].type == JointType::Prismatic; };
+  for (int j : moving) header.push_back(model.joints()[j].name + (prismatic(j) ? "_q_m" : "_q_rad"));
+  for (int j : moving) header.push_back(model.joints()[j].name + (prismatic(j) ? "_qdot_m_per_s" : "_qdot_rad_per_s"));
   const size_t common = header.size();
   for (const auto& c : run->columns()) header.push_back(c);
 

@@ -92,20 +92,20 @@ void expectEquilibriumGrasp(const Config& cfg, const RunOutcome& run, const std:
   const double total_N = f.left_y_N - f.right_y_N;
   EXPECT_NEAR(f.left_y_N, -f.right_y_N, kEquilibriumRelTol * total_N);
   // the one DOF's balance: the motor force is the two plates' normal forces together
-  const double tau_N = lastValue(out + "/trajectory.csv", "jaw_left_tau_Nm");
+  const double tau_N = lastValue(out + "/trajectory.csv", "jaw_left_force_N");
   EXPECT_NEAR(lastValue(out + "/trajectory.csv", "time_s"), q["time_s"].get<double>(), 1e-12);
   EXPECT_NEAR(tau_N, total_N, kEquilibriumRelTol * total_N);
   // the hold's closed form (series springs): F = F_grip N k / (Kp + N k)
   EXPECT_TRUE(q["motors"][0]["stopped"].get<bool>());
   const YAML::Node ag = cfg.record["grasp"]["auto_grasp"];
-  const double kp_N_per_m = ag["kp_Nm_per_rad"].as<double>(), grip_N = ag["grip_torque_Nm"].as<double>();
+  const double kp_N_per_m = ag["kp_N_per_m"].as<double>(), grip_N = ag["grip_force_N"].as<double>();
   const double Nk_N_per_m = (f.left + f.right) * cfg.objects[0].stiffness_N_per_m;
   EXPECT_NEAR(total_N, grip_N * Nk_N_per_m / (kp_N_per_m + Nk_N_per_m), kEquilibriumRelTol * total_N);
   // and the stop position: the plates' inner faces (joint origins at ±y_J, URDF) meet the handle's sides
   const HandDescription desc = loadUrdfFile(cfg.hand.urdf);
   const double y_joint_m = std::abs(desc.joints[static_cast<size_t>(desc.findJoint("jaw_left"))].X_PJ.p()[1]);
   const double q_touch_m = y_joint_m - cfg.objects[0].parts[0].size_m[1] / 2;
-  EXPECT_NEAR(lastValue(out + "/trajectory.csv", "jaw_left_q_rad") - q_touch_m, total_N / Nk_N_per_m,
+  EXPECT_NEAR(lastValue(out + "/trajectory.csv", "jaw_left_q_m") - q_touch_m, total_N / Nk_N_per_m,
               kEquilibriumRelTol * total_N / Nk_N_per_m);
   // ε's torque scale and centre: the union's COG (below the handle: the ear/mouthpieces hang 22 mm down)
   EXPECT_LT(q["cog_O_m"][2].get<double>(), 0);

@@ -19,7 +19,7 @@ hand:
   base_rpy_deg: [0, 0, 0]
   gravity_m_per_s2: [0, 0, -9.80665]
 initial:
-  q_deg: {jaw_left: 0}            # fully open: 100 mm between the plates
+  q_mm: {jaw_left: 0}             # fully open: 100 mm between the plates
 objects:
   - name: phone
     shape: union
@@ -54,12 +54,9 @@ grasp:
     links: {palm: metal}
   friction: table
   auto_grasp:
-    # TODO(velocity_mm_per_s): jaw_left is prismatic; velocity_deg_per_s is converted
-    # deg -> rad and the servo takes it as m/s, so 5.729577951308232 "deg/s" is
-    # 0.1 m/s (100 mm/s). Replace by velocity_mm_per_s: {jaw_left: 100}.
-    velocity_deg_per_s: {jaw_left: 5.729577951308232}
-    kp_Nm_per_rad: 2000           # prismatic DOF: N/m
-    kd_Nms_per_rad: 20            # N s/m
-    torque_limit_Nm: 40           # N (the URDF effort is 60 N)
-    grip_torque_Nm: 10            # N: holding force after the contact stop
+    velocity_mm_per_s: {jaw_left: 100}   # prismatic: mm/s (revolute joints: velocity_deg_per_s)
+    kp_N_per_m: 2000              # prismatic motors' servo (revolute: kp_Nm_per_rad, ...)
+    kd_Ns_per_m: 20
+    force_limit_N: 40             # the URDF effort is 60 N
+    grip_force_N: 10              # holding force after the contact stop
   cone_edges: 8

@@ -30,7 +30,8 @@ struct AutoGraspConfig {
   std::map<std::string, double> velocity_rad_per_s;   ///< config: velocity_deg_per_s (revolute actuated joints)
   std::map<std::string, double> velocity_m_per_s;     ///< config: velocity_mm_per_s (prismatic actuated joints)
   double close_time_s = 1;                            ///< joints not listed: defaultClosingVelocity over this time
-  double kp_Nm_per_rad = 2, kd_Nms_per_rad = 0.05, torque_limit_Nm = 1, grip_torque_Nm = 0.2;
+  double kp_Nm_per_rad = 2, kd_Nms_per_rad = 0.05, torque_limit_Nm = 1, grip_torque_Nm = 0.2;  // revolute motors
+  double kp_N_per_m = 2000, kd_Ns_per_m = 20, force_limit_N = 40, grip_force_N = 10;            // prismatic motors
   std::vector<std::string> breakaway;                 ///< follower joints with a clutch
   double breakaway_torque_Nm = 0.3;
   std::optional<double> reverse_at_s;
@@ -57,6 +58,10 @@ Section<GraspConfig> graspSection() {
       .num("kd_Nms_per_rad", &A::kd_Nms_per_rad, 0.05, Check::NonNegative)
       .num("torque_limit_Nm", &A::torque_limit_Nm, 1, Check::Positive)
       .num("grip_torque_Nm", &A::grip_torque_Nm, 0.2, Check::NonNegative)
+      .num("kp_N_per_m", &A::kp_N_per_m, 2000, Check::NonNegative)
+      .num("kd_Ns_per_m", &A::kd_Ns_per_m, 20, Check::NonNegative)
+      .num("force_limit_N", &A::force_limit_N, 40, Check::Positive)
+      .num("grip_force_N", &A::grip_force_N, 10, Check::NonNegative)
       .names("breakaway", &A::breakaway)
       .num("breakaway_torque_Nm", &A::breakaway_torque_Nm, 0.3, Check::NonNegative)
       .optNum("reverse_at_s", &A::reverse_at_s, Check::Positive);
@@ -78,6 +83,7 @@ struct GraspRun : ExperimentRun {
   std::vector<std::string> point_link, motors, link_names;
   std::vector<std::string> velocity_from;  // per motor: "config" or "default" (defaultClosingVelocity)
   std::vector<double> velocity;            // per motor: closing velocity (rad/s | m/s)
+  std::vector<bool> motor_prismatic;       // per motor: a prismatic leader (m, N) or not (rad, N m)
   std::vector<double> point_mu;
   double max_radius_m = 0;               // rho: largest COG-to-surface distance
   Eigen::Vector3d p_OCog{0, 0, 0};       // centre of mass of the object in O
@@ -131,10 +137,11 @@ AutoGraspOptions autoGraspOptions(const Config& cfg, GraspRun& run, const SimTK:
   run.velocity_from.assign(run.motors.size(), "default");
   for (size_t k = 0; k < ao.motors.size(); ++k) {
     AutoGraspMotor& m = ao.motors[k];
-    m.kp = a.kp_Nm_per_rad;
-    m.kd = a.kd_Nms_per_rad;
-    m.torque_limit = a.torque_limit_Nm;
-    m.grip_torque = a.grip_torque_Nm;
+    const bool prismatic = run.motor_prismatic[k];
+    m.kp = prismatic ? a.kp_N_per_m : a.kp_Nm_per_rad;
+    m.kd = prismatic ? a.kd_Ns_per_m : a.kd_Nms_per_rad;
+    m.torque_limit = prismatic ? a.force_limit_N : a.torque_limit_Nm;
+    m.grip_torque = prismatic ? a.grip_force_N : a.grip_torque_Nm;
     const std::pair<double, double> range = motorRange(*run.plant, static_cast<int>(k));
     m.velocity = defaultClosingVelocity(range.first, range.second, q0[static_cast<int>(k)], a.close_time_s);
   }
@@ -190,6 +197,7 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
   run->plant = std::make_unique<HandModel>(*desc, modelOptions(cfg.hand));
   HandModel& model = *run->plant;
   run->motors = actuatedNames(model);
+  for (int j : model.actuatedJoints()) run->motor_prismatic.push_back(model.joints()[j].type == JointType::Prismatic);
   for (const auto& l : model.links()) run->link_names.push_back(l.name);
   std::vector<ContactPointSpec> points = sampledContactPoints(cfg, *desc, frictionOf(cfg, *desc), &run->point_link);
   for (const auto& p : points) run->point_mu.push_back(p.mu_static >= 0 ? p.mu_static : cfg.objects[0].mu);
@@ -242,8 +250,9 @@ EventFunctions GraspRun::events() const {
 
 std::vector<std::string> GraspRun::columns() const {
   std::vector<std::string> h;
-  for (const auto& n : motors) h.push_back(n + "_qref_rad");
-  for (const auto& n : motors) h.push_back(n + "_tau_Nm");
+  // motor coordinates in rad and N m (revolute) or m and N (prismatic)
+  for (size_t a = 0; a < motors.size(); ++a) h.push_back(motors[a] + (motor_prismatic[a] ? "_qref_m" : "_qref_rad"));
+  for (size_t a = 0; a < motors.size(); ++a) h.push_back(motors[a] + (motor_prismatic[a] ? "_force_N" : "_tau_Nm"));
   for (const auto& n : motors) h.push_back(n + "_stopped");
   for (const auto& f : gc->auto_grasp.breakaway) h.push_back(f + "_engaged");
   return h;
