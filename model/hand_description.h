@@ -23,6 +23,7 @@ struct CollisionShape {
   double length_m = 0;              ///< cylinder length along z_G
   std::string mesh_filename;        ///< as written in the URDF (may be package://)
   std::string mesh_path;            ///< the mesh file it resolved to (see urdf_loader.h)
+  SimTK::Vec3 mesh_scale{1, 1, 1};  ///< URDF <mesh scale>: p_G = diag(scale) p_file, file in m (ROS)
 };
 
 struct LinkSpec {

@@ -209,11 +209,14 @@ LinkSpec convertLink(const urdf::Link& link, const std::string& source, const st
         s.length_m = c.length;
         break;
       }
-      case urdf::Geometry::MESH:
+      case urdf::Geometry::MESH: {
         s.kind = CollisionShape::Kind::Mesh;
-        s.mesh_filename = static_cast<const urdf::Mesh&>(*col->geometry).filename;
+        const auto& m = static_cast<const urdf::Mesh&>(*col->geometry);
+        s.mesh_filename = m.filename;
         s.mesh_path = resolveMesh(s.mesh_filename, base_dir);
+        s.mesh_scale = SimTK::Vec3(m.scale.x, m.scale.y, m.scale.z);
         break;
+      }
     }
     // an unresolvable mesh: skipped (kinematics and dynamics do not need it)
     if (s.kind == CollisionShape::Kind::Mesh && s.mesh_path.empty()) {
