@@ -1,12 +1,26 @@
 #include "contact/link_contact_points.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
+#include <filesystem>
+#include <functional>
 #include <stdexcept>
 
 namespace handsim {
 
 namespace {
+
+// A grid point counts as inside the inset polygon up to this much rounding (m).
+constexpr double kInsetTol_m = 1e-12;
+// Hull vertices within this fraction of the hull's size from a plane lie on it.
+constexpr double kOnPlaneRelTol = 1e-9;
+// Two hull planes are the same facet when normals and offsets agree this well.
+constexpr double kSamePlaneTol = 1e-12;
+// Edges whose lengths differ by less than this fraction tie for the longest.
+constexpr double kEdgeTieRelTol = 1e-12;
+
+const std::vector<std::string> kAllFaces{"+x", "-x", "+y", "-y", "+z", "-z"};
 
 // n stations evenly over [-h, h] (the centre when n = 1)
 std::vector<double> stations(double half, int n) {
@@ -18,7 +32,208 @@ std::vector<double> stations(double half, int n) {
 
 int count(double extent, double spacing) { return std::max(1, static_cast<int>(std::floor(extent / spacing + 1e-9)) + 1); }
 
+// The face names asked for, "all" expanded to the six; throws on a bad name.
+std::vector<std::string> selectedFaces(const std::vector<std::string>& faces, const std::string& link) {
+  std::vector<std::string> out;
+  for (const std::string& face : faces) {
+    if (face == "all") {
+      for (const std::string& f : kAllFaces)
+        if (std::find(out.begin(), out.end(), f) == out.end()) out.push_back(f);
+      continue;
+    }
+    if (face.size() != 2 || (face[0] != '+' && face[0] != '-') || face[1] < 'x' || face[1] > 'z')
+      throw std::invalid_argument("contact points of link '" + link + "': face '" + face +
+                                  "' (expected +x, -x, +y, -y, +z, -z or all)");
+    if (std::find(out.begin(), out.end(), face) == out.end()) out.push_back(face);
+  }
+  return out;
+}
+
+// Face of G a facet with outward normal n_G belongs to: the dominant axis (first on ties) and its sign.
+std::string faceOfNormal(const SimTK::Vec3& n_G) {
+  int ax = 0;
+  for (int k = 1; k < 3; ++k)
+    if (std::abs(n_G[k]) > std::abs(n_G[ax])) ax = k;
+  return std::string(n_G[ax] >= 0 ? "+" : "-") + static_cast<char>('x' + ax);
+}
+
+struct Point2 {
+  double a = 0, b = 0;  // coordinates along u, v (m)
+};
+
+double cross2(const Point2& e, const Point2& w) { return e.a * w.b - e.b * w.a; }
+
+// One hull facet plane n·p = d, its polygon in the plane basis (u, v = n × u), CCW about n.
+struct FacetPolygon {
+  SimTK::UnitVec3 n;
+  double d = 0;
+  SimTK::Vec3 u, v;
+  std::vector<Point2> poly;
+};
+
+// The polygon of plane i: hull vertices on it, ordered CCW about n from the lowest-index vertex;
+// u along its longest edge (first on ties), v = n × u.
+FacetPolygon facetPolygon(const ConvexMesh& hull, size_t i) {
+  FacetPolygon f;
+  f.n = hull.normals_O[i];
+  f.d = hull.offsets_m[i];
+  const double tol = kOnPlaneRelTol * std::max(hull.max_radius_m, 1e-3);
+  std::vector<SimTK::Vec3> on;
+  for (const SimTK::Vec3& p : hull.vertices_O)
+    if (std::abs(SimTK::dot(f.n, p) - f.d) <= tol) on.push_back(p);
+  // CCW about n: angle about the vertices' mean in a provisional basis (u0, v0 = n × u0)
+  SimTK::Vec3 c(0);
+  for (const SimTK::Vec3& p : on) c += p;
+  c /= static_cast<double>(on.size());
+  const SimTK::UnitVec3 u0 = f.n.perp();
+  const SimTK::Vec3 v0 = SimTK::cross(f.n, u0);
+  std::vector<std::pair<double, size_t>> by_angle;
+  for (size_t k = 0; k < on.size(); ++k) {
+    const SimTK::Vec3 r = on[k] - c;
+    by_angle.emplace_back(std::atan2(SimTK::dot(r, v0), SimTK::dot(r, u0)), k);
+  }
+  std::sort(by_angle.begin(), by_angle.end());
+  // start at the lowest-index (lexicographically smallest) vertex
+  const auto first = std::min_element(by_angle.begin(), by_angle.end(),
+                                      [](const auto& x, const auto& y) { return x.second < y.second; });
+  std::rotate(by_angle.begin(), first, by_angle.end());
+  std::vector<SimTK::Vec3> ring;
+  for (const auto& [angle, k] : by_angle) ring.push_back(on[k]);
+  // u = direction of the longest edge (first on ties)
+  size_t longest = 0;
+  double longest_m = -1;
+  for (size_t k = 0; k < ring.size(); ++k) {
+    const double len = (ring[(k + 1) % ring.size()] - ring[k]).norm();
+    if (len > longest_m * (1 + kEdgeTieRelTol)) {
+      longest = k;
+      longest_m = len;
+    }
+  }
+  const SimTK::Vec3 e = ring[(longest + 1) % ring.size()] - ring[longest];
+  f.u = e / e.norm();
+  f.v = SimTK::cross(f.n, f.u);
+  for (const SimTK::Vec3& p : ring) f.poly.push_back({SimTK::dot(p, f.u), SimTK::dot(p, f.v)});
+  return f;
+}
+
+// Smallest distance of q inside every edge of the CCW polygon (< 0 outside).
+double insetDistance(const std::vector<Point2>& poly, const Point2& q) {
+  double dmin = INFINITY;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const Point2& p0 = poly[k];
+    const Point2& p1 = poly[(k + 1) % poly.size()];
+    const Point2 e{p1.a - p0.a, p1.b - p0.b};
+    const double len = std::hypot(e.a, e.b);
+    if (len == 0) continue;
+    // left of the edge (inside a CCW polygon): cross(e, q - p0) / |e|
+    dmin = std::min(dmin, cross2(e, {q.a - p0.a, q.b - p0.b}) / len);
+  }
+  return dmin;
+}
+
+// Area centroid of a CCW polygon (the vertex mean if its area vanishes).
+Point2 polygonCentroid(const std::vector<Point2>& poly) {
+  double area2 = 0, ca = 0, cb = 0;
+  for (size_t k = 0; k < poly.size(); ++k) {
+    const Point2& p0 = poly[k];
+    const Point2& p1 = poly[(k + 1) % poly.size()];
+    // shoelace: 2A = Σ cross(p_k, p_k+1), centroid = Σ (p_k + p_k+1) cross / (6A)
+    const double w = cross2(p0, p1);
+    area2 += w;
+    ca += (p0.a + p1.a) * w;
+    cb += (p0.b + p1.b) * w;
+  }
+  if (std::abs(area2) > 0) return {ca / (3 * area2), cb / (3 * area2)};
+  Point2 m;
+  for (const Point2& p : poly) m.a += p.a / static_cast<double>(poly.size()), m.b += p.b / static_cast<double>(poly.size());
+  return m;
+}
+
+std::string lowerExtension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char ch) { return std::tolower(ch); });
+  return ext;
+}
+
+// Mesh rule (see the header): points in G on the hull facets of the selected faces.
+void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, const LinkContactSampling& sampling,
+                const std::string& base, const std::function<void(const std::string&, const SimTK::Vec3&, double)>& add) {
+  // sphere radius: at most half the hull's smallest bounding-box extent (the box rule's clamp)
+  SimTK::Vec3 lo(INFINITY), hi(-INFINITY);
+  for (const SimTK::Vec3& p : hull.vertices_O)
+    for (int k = 0; k < 3; ++k) lo[k] = std::min(lo[k], p[k]), hi[k] = std::max(hi[k], p[k]);
+  const SimTK::Vec3 h_box = (hi - lo) / 2;
+  const double r = std::min({sampling.box_sphere_radius_m, h_box[0], h_box[1], h_box[2]});
+  const double spacing = sampling.spacing_m;
+
+  struct Fallback {
+    std::string name;
+    SimTK::Vec3 p_G;
+  };
+  std::vector<std::pair<std::string, SimTK::Vec3>> kept;
+  std::vector<Fallback> fallbacks;
+  int plane_id = 0;
+  for (size_t i = 0; i < hull.normals_O.size(); ++i) {
+    // a plane already seen (Qhull may split a flat facet): skip
+    bool seen = false;
+    for (size_t j = 0; j < i && !seen; ++j)
+      seen = (hull.normals_O[j] - hull.normals_O[i]).norm() < kSamePlaneTol &&
+             std::abs(hull.offsets_m[j] - hull.offsets_m[i]) < kSamePlaneTol;
+    if (seen) continue;
+    const int plane = plane_id++;
+    if (std::find(faces.begin(), faces.end(), faceOfNormal(hull.normals_O[i])) == faces.end()) continue;
+    const FacetPolygon f = facetPolygon(hull, i);
+    if (f.poly.size() < 3) continue;
+    double a_lo = INFINITY, a_hi = -INFINITY, b_lo = INFINITY, b_hi = -INFINITY;
+    for (const Point2& q : f.poly) a_lo = std::min(a_lo, q.a), a_hi = std::max(a_hi, q.a), b_lo = std::min(b_lo, q.b), b_hi = std::max(b_hi, q.b);
+    const double e_u = a_hi - a_lo, e_v = b_hi - b_lo;
+    const double rho = std::min({r, e_u / 2, e_v / 2});
+    // the box rule over the polygon's bounding box inset by rho
+    const int nu = count(e_u - 2 * rho, spacing), nv = count(e_v - 2 * rho, spacing);
+    const std::vector<double> su = stations(e_u / 2 - rho, nu), sv = stations(e_v / 2 - rho, nv);
+    const double a_c = (a_lo + a_hi) / 2, b_c = (b_lo + b_hi) / 2;
+    // centre at depth r below the plane: p = a u + b v + (d - r) n
+    auto at = [&](const Point2& q) { return q.a * f.u + q.b * f.v + (f.d - r) * SimTK::Vec3(f.n); };
+    int n_kept = 0;
+    for (int iu = 0; iu < nu; ++iu)
+      for (int iv = 0; iv < nv; ++iv) {
+        const Point2 q{a_c + su[iu], b_c + sv[iv]};
+        if (insetDistance(f.poly, q) < rho - kInsetTol_m) continue;
+        kept.emplace_back(base + "/mesh/" + std::to_string(plane) + "_" + std::to_string(n_kept++), at(q));
+      }
+    if (n_kept == 0) fallbacks.push_back({base + "/mesh/" + std::to_string(plane) + "_0", at(polygonCentroid(f.poly))});
+  }
+  // thinning: a facet's centroid is dropped when a kept point lies within spacing / 2
+  for (const Fallback& fb : fallbacks) {
+    bool near = false;
+    for (const auto& [name, p] : kept) near = near || (p - fb.p_G).norm() < spacing / 2;
+    if (!near) kept.emplace_back(fb.name, fb.p_G);
+  }
+  for (const auto& [name, p] : kept) add(name, p, r);
+}
+
 }  // namespace
+
+ConvexMesh linkCollisionHull(const CollisionShape& shape, const std::string& link) {
+  const std::string where = "contact points of link '" + link + "': mesh '" + shape.mesh_filename + "'" +
+                            (shape.mesh_path != shape.mesh_filename ? " (file " + shape.mesh_path + ")" : "");
+  if (shape.kind != CollisionShape::Kind::Mesh) throw std::invalid_argument(where + ": not a mesh shape");
+  const std::string ext = lowerExtension(shape.mesh_path);
+  if (ext != ".obj" && ext != ".stl")
+    throw std::invalid_argument(where + ": format '" + ext + "' not supported; accepted: .obj, .stl (ASCII or binary)");
+  for (int k = 0; k < 3; ++k)
+    if (!(std::isfinite(shape.mesh_scale[k]) && shape.mesh_scale[k] != 0))
+      throw std::invalid_argument(where + ": <mesh scale> must be finite and non-zero, got " +
+                                  std::to_string(shape.mesh_scale[k]) + " on axis " + static_cast<char>('x' + k));
+  try {
+    // ROS convention: file in metres, then p_G = diag(scale) p_file
+    std::vector<SimTK::Vec3> p_G = readMeshVertices(shape.mesh_path, 1.0);
+    for (SimTK::Vec3& p : p_G) p = p.elementwiseMultiply(shape.mesh_scale);
+    return convexHullOf(p_G, shape.mesh_path);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(where + ": " + e.what());
+  }
+}
 
 std::vector<ContactPointSpec> linkContactPoints(const HandDescription& desc, const std::string& link,
                                                 const LinkContactSampling& sampling) {
@@ -27,6 +242,7 @@ std::vector<ContactPointSpec> linkContactPoints(const HandDescription& desc, con
   if (!(sampling.spacing_m > 0)) throw std::invalid_argument("contact points of link '" + link + "': spacing must be > 0");
   if (!(sampling.box_sphere_radius_m > 0))
     throw std::invalid_argument("contact points of link '" + link + "': box sphere radius must be > 0");
+  const std::vector<std::string> faces = selectedFaces(sampling.box_faces, link);
   std::vector<ContactPointSpec> out;
   const auto& shapes = desc.links[li].collisions;
   for (size_t k = 0; k < shapes.size(); ++k) {
@@ -55,10 +271,7 @@ std::vector<ContactPointSpec> linkContactPoints(const HandDescription& desc, con
       case CollisionShape::Kind::Box: {
         const SimTK::Vec3 h = c.box_size_m / 2;
         const double r = std::min({sampling.box_sphere_radius_m, h[0], h[1], h[2]});
-        for (const std::string& face : sampling.box_faces) {
-          if (face.size() != 2 || (face[0] != '+' && face[0] != '-') || face[1] < 'x' || face[1] > 'z')
-            throw std::invalid_argument("contact points of link '" + link + "': box face '" + face +
-                                        "' (expected +x, -x, +y, -y, +z or -z)");
+        for (const std::string& face : faces) {
           const int ax = face[1] - 'x', u = (ax + 1) % 3, v = (ax + 2) % 3;
           const double s = face[0] == '+' ? 1.0 : -1.0;
           const int nu = count(2 * (h[u] - r), sampling.spacing_m), nv = count(2 * (h[v] - r), sampling.spacing_m);
@@ -77,8 +290,8 @@ std::vector<ContactPointSpec> linkContactPoints(const HandDescription& desc, con
         break;
       }
       case CollisionShape::Kind::Mesh:
-        throw std::invalid_argument("contact points of link '" + link + "': mesh collision '" + c.mesh_filename +
-                                    "' is not supported (use box, cylinder or sphere primitives)");
+        meshPoints(linkCollisionHull(c, link), faces, sampling, base, add);
+        break;
     }
   }
   return out;

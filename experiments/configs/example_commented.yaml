@@ -69,7 +69,7 @@ contacts:                      # contact points on the hand (trajectory; require
 #   links: []                  # empty: every link with collision geometry
 #   spacing_mm: 15
 #   sphere_radius_mm: 1
-#   faces: ["+z"]              # box faces that carry spheres
+#   faces: ["+z"]              # faces (of the shape frame) that carry spheres: +x .. -z, or all; mesh facets by their normal
 contact_model:
   law: linear                  # default linear_clamped (never pulls) for every kind;
                                # linear = eq. 11 as printed (pulls while separating) | hunt_crossley
