@@ -294,6 +294,7 @@ std::string rollerUrdf(const std::string& geometry_xml) {
 struct Pressed {
   double max_fn_N = 0;
   int in_contact = 0;
+  double z_span_m = 0;  // axial extent (z_L) of the points in contact
 };
 
 std::vector<Pressed> pressOntoFloor(const HandDescription& d, const LinkContactSampling& s, double R, double delta_m,
@@ -317,10 +318,16 @@ std::vector<Pressed> pressOntoFloor(const HandDescription& d, const LinkContactS
     setActuatedU(model, state, u);
     model.system().realize(state, SimTK::Stage::Velocity);
     Pressed p;
-    for (const ContactReport& r : contact.report(state)) {
-      p.max_fn_N = std::max(p.max_fn_N, r.normal_force_N);
-      p.in_contact += r.active ? 1 : 0;
+    const std::vector<ContactReport> reports = contact.report(state);  // one object: pair k = point k
+    double z_lo = INFINITY, z_hi = -INFINITY;
+    for (size_t k = 0; k < reports.size(); ++k) {
+      p.max_fn_N = std::max(p.max_fn_N, reports[k].normal_force_N);
+      if (!reports[k].active) continue;
+      ++p.in_contact;
+      z_lo = std::min(z_lo, contact.points()[k].p_L[2]);
+      z_hi = std::max(z_hi, contact.points()[k].p_L[2]);
     }
+    p.z_span_m = p.in_contact > 0 ? z_hi - z_lo : 0;
     out.push_back(p);
   }
   return out;
@@ -351,13 +358,11 @@ TEST(LinkContactPoints, FinePolygonalPrismTouchesLikeTheCylinderWithinTheSagitta
     EXPECT_NEAR(pc[k].max_fn_N, Ke * delta_m, Ke * kGeomTol);  // the primitive is exact
     EXPECT_LE(pm[k].max_fn_N, pc[k].max_fn_N + Ke * kGeomTol) << "roll " << roll[k];
     EXPECT_GE(pm[k].max_fn_N, pc[k].max_fn_N - Ke * depth_tol_m) << "roll " << roll[k];
-    EXPECT_GT(pm[k].in_contact, 0);
+    // the pressed strip carries a line of spheres along the prism, spanning at least the
+    // primitive's stations (L - 2R): a facet narrower than 2r is not reduced to its centroid
+    EXPECT_GE(pm[k].z_span_m, pc[k].z_span_m) << "roll " << roll[k];
   }
-  // the mesh's own contacts span the length of the prism: every facet strip carries a line of spheres
-  const auto pts = linkContactPoints(mesh, "roller", s);
-  double z_lo = INFINITY, z_hi = -INFINITY;
-  for (const auto& p : pts) z_lo = std::min(z_lo, p.p_L[2]), z_hi = std::max(z_hi, p.p_L[2]);
-  EXPECT_GT(z_hi - z_lo, L - 2 * s.spacing_m);
+  EXPECT_NEAR(pc[0].z_span_m, L - 2 * R, kGeomTol);
 }
 
 std::string errorOf(const HandDescription& d, const std::string& link) {
