@@ -6,6 +6,7 @@
 #include "contact/contact_object.h"
 #include "contact/friction_table.h"
 #include "contact/grasp_wrench_space.h"
+#include "contact/link_contact_points.h"
 #include "control/auto_grasp.h"
 #include "experiments/config_schema.h"
 #include "experiments/experiment.h"
@@ -144,7 +145,7 @@ AutoGraspOptions autoGraspOptions(const Config& cfg, GraspRun& run) {
   return ao;
 }
 
-// The object must start clear of the hand: no contact point inside it, its centre in no link box.
+// The object must start clear of the hand: no contact point inside it, its centre in no link box or mesh hull.
 void checkClearAtStart(const Config& cfg, const HandDescription& desc, const GraspRun& run, const ContactObjectSpec& obj) {
   try {
     run.contacts->checkInitialState(run.s0);
@@ -153,12 +154,23 @@ void checkClearAtStart(const Config& cfg, const HandDescription& desc, const Gra
   }
   for (const auto& l : desc.links)
     for (const CollisionShape& c : l.collisions) {
-      if (c.kind != CollisionShape::Kind::Box) continue;
+      if (c.kind != CollisionShape::Kind::Box && c.kind != CollisionShape::Kind::Mesh) continue;
       const LinkInfo& li = run.plant->link(l.name);
       const SimTK::Transform X_WG = run.plant->matter().getMobilizedBody(li.mobod).getBodyTransform(run.s0) * li.X_BL * c.X_LG;
       const SimTK::Vec3 p_G = ~X_WG * (obj.X_WO * objectCenterOfMass(obj));
-      if (std::abs(p_G[0]) < c.box_size_m[0] / 2 && std::abs(p_G[1]) < c.box_size_m[1] / 2 &&
-          std::abs(p_G[2]) < c.box_size_m[2] / 2)
+      bool inside = false;
+      if (c.kind == CollisionShape::Kind::Box) {
+        inside = std::abs(p_G[0]) < c.box_size_m[0] / 2 && std::abs(p_G[1]) < c.box_size_m[1] / 2 &&
+                 std::abs(p_G[2]) < c.box_size_m[2] / 2;
+      } else {
+        // inside the hull iff max_i (n_i·p - d_i) < 0; a mesh that cannot be read carries no contact points: skipped
+        try {
+          inside = meshPlaneDistance(linkCollisionHull(c, l.name), p_G) < 0;
+        } catch (const std::invalid_argument&) {
+          inside = false;
+        }
+      }
+      if (inside)
         configFail(cfg, "objects.0.position_mm", "the object overlaps the hand at start: its centre is inside link '" + l.name + "'");
     }
 }
