@@ -111,5 +111,22 @@ TEST(FourFingerHand, ShippedGraspHoldsTheCylinderInForceClosureWithThreeOrMoreFi
   EXPECT_EQ(g.metric("force_closure"), 1);
 }
 
+TEST(FourFingerHand, AnObjectCentredInsideAMeshLinkIsRefusedAtStart) {
+  // a 2 mm ball centred 10 mm deep in the palm: no contact sphere (1 mm below the face) is
+  // inside it, so only the centre-in-hull check (max_i n_i·p - d_i < 0) can refuse it
+  YAML::Node root = readConfigYaml(kConfig);
+  root["objects"][0]["shape"] = "sphere";
+  root["objects"][0]["radius_mm"] = 2.0;
+  root["objects"][0].remove("length_mm");
+  root["objects"][0]["position_mm"] = std::vector<double>{0.0, 0.0, -10.0};
+  std::string e = "no error";
+  try {
+    runExperiment(parseConfig(root, kConfig), test::freshDir("inside"));
+  } catch (const ConfigError& err) {
+    e = err.what();
+  }
+  EXPECT_NE(e.find("its centre is inside link 'palm'"), std::string::npos) << e;
+}
+
 }  // namespace
 }  // namespace handsim
