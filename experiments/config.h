@@ -106,7 +106,7 @@ struct ContactSamplingConfig {
   std::vector<std::string> links;   ///< empty: every link with collision geometry
   double spacing_m = 0.015;         ///< config: spacing_mm
   double sphere_radius_m = 0.001;   ///< config: sphere_radius_mm
-  std::vector<std::string> faces{"+z"};  ///< box faces that carry spheres
+  std::vector<std::string> faces{"+z"};  ///< faces (box) or facets by normal axis (mesh hull) that carry spheres; "all"
 };
 
 struct IntegratorConfig {
