@@ -130,3 +130,57 @@ TEST(FourFingerHand, AnObjectCentredInsideAMeshLinkIsRefusedAtStart) {
 
 }  // namespace
 }  // namespace handsim
+
+namespace handsim {
+namespace {
+
+// scripts/make_flask.py: 32-gon frustum body R0 → R1 over H, neck RN over HN (mm)
+constexpr int kFlaskSides = 32;
+constexpr double kR0 = 42.5e-3, kR1 = 17e-3, kH = 105e-3, kRN = 15e-3, kHN = 40e-3;
+// the OBJ holds coordinates to 6 decimals of a mm: ±5e-10 m each; a few of those
+// move the centroid, and tilt a facet normal by that over the smallest facet edge
+constexpr double kCoordRounding_m = 5e-10;
+constexpr double kCogTol_m = 4 * kCoordRounding_m;
+
+// n-gon of circumradius r: area (N/2) r² sin(2π/N)
+double polygonArea(double r) { return kFlaskSides / 2.0 * r * r * std::sin(2 * M_PI / kFlaskSides); }
+
+}  // namespace
+
+// Issue 15 "any object": the seed's DLR-hand example, a non-convex flask (one OBJ
+// with a body and a neck group, a union of two hulls) grasped with GraspIt!'s
+// default closing velocities (no velocity in the config). The union's centre of
+// mass is the volume-weighted one of the frustum and the prism (closed forms);
+// every contact lies on the body's side facets, whose inward normals tilt toward
+// the neck by the frustum's slope: n_axial = −s / √(1 + s²), s = (R0 − R1) cos(π/N) / H.
+TEST(FourFingerHand, DefaultClosingGraspsTheNonConvexFlaskInForceClosure) {
+  const std::string out = test::freshDir("flask");
+  const RunOutcome g = runExperiment(loadConfig(test::shippedConfig("four_finger_grasp_flask.yaml")), out);
+  ASSERT_TRUE(g.ok) << g.reason;
+  const json q = json::parse(test::slurp(out + "/quality.json"));
+  EXPECT_TRUE(q["force_closure"].get<bool>()) << g.verdict;
+  EXPECT_GT(q["epsilon"].get<double>(), 0);
+  for (const auto& m : q["motors"]) {
+    EXPECT_EQ(m["closing_velocity_from"], "default") << m["joint"];
+    const std::string j = m["joint"];
+    if (j.find("_abd") != std::string::npos) EXPECT_EQ(m["closing_velocity"].get<double>(), 0) << j;  // centred: holds
+    else EXPECT_GT(m["closing_velocity"].get<double>(), 0) << j;
+  }
+  // centre of mass: frustum z̄ = H (A0 + 2√(A0 A1) + 3 A1) / (4 (A0 + √(A0 A1) + A1)), prism at H + HN/2
+  const double A0 = polygonArea(kR0), A1 = polygonArea(kR1), AN = polygonArea(kRN), g01 = std::sqrt(A0 * A1);
+  const double V_body = kH / 3 * (A0 + g01 + A1), V_neck = AN * kHN;
+  const double z_body = kH * (A0 + 2 * g01 + 3 * A1) / (4 * (A0 + g01 + A1)), z_neck = kH + kHN / 2;
+  EXPECT_NEAR(q["cog_O_m"][2].get<double>(), (V_body * z_body + V_neck * z_neck) / (V_body + V_neck), kCogTol_m);
+  const double s = (kR0 - kR1) * std::cos(M_PI / kFlaskSides) / kH;
+  const double normal_tol = 4 * kCoordRounding_m / (2 * kR1 * std::sin(M_PI / kFlaskSides));
+  std::set<std::string> fingers;
+  for (const auto& c : q["contacts"]) {
+    const std::string link = c["link"];
+    fingers.insert(link.substr(0, link.find('_')));
+    EXPECT_LT(c["p_O_m"][2].get<double>(), kH) << link;  // on the body, below the neck
+    EXPECT_NEAR(c["n_O"][2].get<double>(), -s / std::sqrt(1 + s * s), normal_tol) << link;
+  }
+  EXPECT_GE(fingers.size(), 3u);
+}
+
+}  // namespace handsim
