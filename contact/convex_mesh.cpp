@@ -236,6 +236,9 @@ ConvexMesh convexHullOf(const std::vector<SimTK::Vec3>& points, const std::strin
       by_angle.emplace_back(std::atan2(SimTK::dot(r, v), SimTK::dot(r, u)), id);
     }
     std::sort(by_angle.begin(), by_angle.end());
+    std::vector<int> ring;
+    for (const auto& [angle, id] : by_angle) ring.push_back(vertex_of_point.at(id));
+    mesh.facet_vertices.push_back(ring);
     for (size_t k = 1; k + 1 < by_angle.size(); ++k)
       mesh.triangles.push_back({vertex_of_point.at(by_angle[0].second), vertex_of_point.at(by_angle[k].second),
                                 vertex_of_point.at(by_angle[k + 1].second)});

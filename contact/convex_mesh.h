@@ -29,6 +29,8 @@ struct ConvexMesh {
   std::vector<SimTK::Vec3> vertices_O;      ///< hull vertices (m), sorted lexicographically
   std::vector<SimTK::UnitVec3> normals_O;   ///< facet planes: outward unit normals n_i
   std::vector<double> offsets_m;            ///< d_i: a point p is inside iff n_i·p <= d_i for all i
+  std::vector<std::vector<int>> facet_vertices;  ///< per plane i: its vertices (indices into vertices_O),
+                                                ///< counter-clockwise seen from outside
   std::vector<std::array<int, 3>> triangles;  ///< hull facets fanned into triangles (indices into
                                               ///< vertices_O), counter-clockwise seen from outside
   double volume_m3 = 0;                     ///< V = Σ signed tetrahedron volumes

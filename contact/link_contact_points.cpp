@@ -1,10 +1,12 @@
 #include "contact/link_contact_points.h"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <map>
 #include <stdexcept>
 
 namespace handsim {
@@ -13,8 +15,6 @@ namespace {
 
 // A grid point counts as inside the inset polygon up to this much rounding (m).
 constexpr double kInsetTol_m = 1e-12;
-// Hull vertices within this fraction of the hull's size from a plane lie on it.
-constexpr double kOnPlaneRelTol = 1e-9;
 // Two hull planes are the same facet when normals and offsets agree this well.
 constexpr double kSamePlaneTol = 1e-12;
 // Edges whose lengths differ by less than this fraction tie for the longest.
@@ -77,28 +77,11 @@ FacetPolygon facetPolygon(const ConvexMesh& hull, size_t i) {
   FacetPolygon f;
   f.n = hull.normals_O[i];
   f.d = hull.offsets_m[i];
-  const double tol = kOnPlaneRelTol * std::max(hull.max_radius_m, 1e-3);
-  std::vector<SimTK::Vec3> on;
-  for (const SimTK::Vec3& p : hull.vertices_O)
-    if (std::abs(SimTK::dot(f.n, p) - f.d) <= tol) on.push_back(p);
-  // CCW about n: angle about the vertices' mean in a provisional basis (u0, v0 = n × u0)
-  SimTK::Vec3 c(0);
-  for (const SimTK::Vec3& p : on) c += p;
-  c /= static_cast<double>(on.size());
-  const SimTK::UnitVec3 u0 = f.n.perp();
-  const SimTK::Vec3 v0 = SimTK::cross(f.n, u0);
-  std::vector<std::pair<double, size_t>> by_angle;
-  for (size_t k = 0; k < on.size(); ++k) {
-    const SimTK::Vec3 r = on[k] - c;
-    by_angle.emplace_back(std::atan2(SimTK::dot(r, v0), SimTK::dot(r, u0)), k);
-  }
-  std::sort(by_angle.begin(), by_angle.end());
-  // start at the lowest-index (lexicographically smallest) vertex
-  const auto first = std::min_element(by_angle.begin(), by_angle.end(),
-                                      [](const auto& x, const auto& y) { return x.second < y.second; });
-  std::rotate(by_angle.begin(), first, by_angle.end());
+  // the facet's vertices, CCW about n (convex_mesh.h), from the lowest-index one
+  std::vector<int> ids = hull.facet_vertices[i];
+  std::rotate(ids.begin(), std::min_element(ids.begin(), ids.end()), ids.end());
   std::vector<SimTK::Vec3> ring;
-  for (const auto& [angle, k] : by_angle) ring.push_back(on[k]);
+  for (int k : ids) ring.push_back(hull.vertices_O[static_cast<size_t>(k)]);
   // u = direction of the longest edge (first on ties)
   size_t longest = 0;
   double longest_m = -1;
@@ -155,6 +138,37 @@ std::string lowerExtension(const std::string& path) {
   return ext;
 }
 
+// repeated[i]: plane i equals (within kSamePlaneTol in n and d) a plane j < i. Planes
+// sorted by a generic linear key k = a·n + b d: equal planes differ in k by at most
+// (|a| + b) kSamePlaneTol, so only neighbours in that window are compared.
+std::vector<bool> repeatedPlanes(const ConvexMesh& hull) {
+  const size_t n = hull.normals_O.size();
+  const SimTK::Vec3 a(0.5377, 0.6947, 0.4771);
+  const double b = 0.3119, window = 2 * (a.norm() + b) * kSamePlaneTol;
+  std::vector<double> k(n);
+  for (size_t i = 0; i < n; ++i) k[i] = SimTK::dot(a, hull.normals_O[i]) + b * hull.offsets_m[i];
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t x, size_t y) { return k[x] < k[y] || (k[x] == k[y] && x < y); });
+  std::vector<bool> repeated(n, false);
+  for (size_t s = 0; s < n; ++s) {
+    const size_t i = order[s];
+    for (size_t t = s; t-- > 0 && k[i] - k[order[t]] <= window;) {
+      const size_t j = order[t];
+      if (j < i && (hull.normals_O[j] - hull.normals_O[i]).norm() < kSamePlaneTol &&
+          std::abs(hull.offsets_m[j] - hull.offsets_m[i]) < kSamePlaneTol)
+        repeated[i] = true;
+    }
+    for (size_t t = s + 1; t < n && k[order[t]] - k[i] <= window; ++t) {
+      const size_t j = order[t];
+      if (j < i && (hull.normals_O[j] - hull.normals_O[i]).norm() < kSamePlaneTol &&
+          std::abs(hull.offsets_m[j] - hull.offsets_m[i]) < kSamePlaneTol)
+        repeated[i] = true;
+    }
+  }
+  return repeated;
+}
+
 // Mesh rule (see the header): points in G on the hull facets of the selected faces.
 void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, const LinkContactSampling& sampling,
                 const std::string& base, const std::function<void(const std::string&, const SimTK::Vec3&, double)>& add) {
@@ -172,14 +186,10 @@ void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, c
   };
   std::vector<std::pair<std::string, SimTK::Vec3>> kept;
   std::vector<Fallback> fallbacks;
+  const std::vector<bool> repeated = repeatedPlanes(hull);
   int plane_id = 0;
   for (size_t i = 0; i < hull.normals_O.size(); ++i) {
-    // a plane already seen (Qhull may split a flat facet): skip
-    bool seen = false;
-    for (size_t j = 0; j < i && !seen; ++j)
-      seen = (hull.normals_O[j] - hull.normals_O[i]).norm() < kSamePlaneTol &&
-             std::abs(hull.offsets_m[j] - hull.offsets_m[i]) < kSamePlaneTol;
-    if (seen) continue;
+    if (repeated[i]) continue;  // a plane already seen (Qhull may split a flat facet)
     const int plane = plane_id++;
     if (std::find(faces.begin(), faces.end(), faceOfNormal(hull.normals_O[i])) == faces.end()) continue;
     const FacetPolygon f = facetPolygon(hull, i);
@@ -204,10 +214,27 @@ void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, c
     if (n_kept == 0) fallbacks.push_back({base + "/mesh/" + std::to_string(plane) + "_0", at(polygonCentroid(f.poly))});
   }
   // thinning: a facet's centroid is dropped when a kept point lies within spacing / 2
+  // (kept points hashed in cells of spacing / 2: only the 27 cells around a centroid can hold one)
+  const double cell = spacing / 2;
+  auto key = [cell](const SimTK::Vec3& p, int dx, int dy, int dz) {
+    return std::array<long long, 3>{static_cast<long long>(std::floor(p[0] / cell)) + dx,
+                                    static_cast<long long>(std::floor(p[1] / cell)) + dy,
+                                    static_cast<long long>(std::floor(p[2] / cell)) + dz};
+  };
+  std::map<std::array<long long, 3>, std::vector<SimTK::Vec3>> grid;
+  for (const auto& kp : kept) grid[key(kp.second, 0, 0, 0)].push_back(kp.second);
   for (const Fallback& fb : fallbacks) {
     bool near = false;
-    for (const auto& [name, p] : kept) near = near || (p - fb.p_G).norm() < spacing / 2;
-    if (!near) kept.emplace_back(fb.name, fb.p_G);
+    for (int dx = -1; dx <= 1 && !near; ++dx)
+      for (int dy = -1; dy <= 1 && !near; ++dy)
+        for (int dz = -1; dz <= 1 && !near; ++dz) {
+          const auto it = grid.find(key(fb.p_G, dx, dy, dz));
+          if (it == grid.end()) continue;
+          for (const SimTK::Vec3& p : it->second) near = near || (p - fb.p_G).norm() < spacing / 2;
+        }
+    if (near) continue;
+    kept.emplace_back(fb.name, fb.p_G);
+    grid[key(fb.p_G, 0, 0, 0)].push_back(fb.p_G);
   }
   for (const auto& [name, p] : kept) add(name, p, r);
 }
