@@ -14,6 +14,7 @@ kind: trajectory               # trajectory | grasp | teleop | tendon
 hand:
   urdf: ../../model/hands/planar_finger.urdf   # required
   coupled: true                # enforce <mimic> couplings (false: every joint its own DOF)
+  inertia: repair              # unphysical URDF inertias: repair (nearest physical tensor, warned) | strict (refuse)
   base_xyz_mm: [0, 0, 0]       # root link (palm) position in World
   base_rpy_deg: [0, 0, 0]      # and orientation (URDF roll-pitch-yaw)
   gravity_m_per_s2: [0, 0, -9.80665]
