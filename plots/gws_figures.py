@@ -7,6 +7,9 @@ gws_force.png   the final GWS sliced at zero torque: the force space (forces per
                 total normal force), from gws_force.json.
 gws_torque.png  the final GWS sliced at zero force: the torque space (torque / rho),
                 from gws_torque.json.
+gws_force_worst.png, gws_torque_worst.png  GraspIt!'s worst-case slices: the force space
+                at the torque of the boundary wrench epsilon * w (w = worst_case_wrench) and the
+                torque space at its force (gws_*_worst.json; drawn when present).
 grasp_quality.png  number of contacts, force closure and epsilon vs time (grasp.csv).
 
 Each polytope is drawn as its outward triangles (mpl_toolkits.mplot3d) with the origin
@@ -98,6 +101,13 @@ def main():
                     "GWS force space at zero torque", os.path.join(out, "gws_force.png"))
     polytope_figure(load_json(os.path.join(a.grasp_dir, "gws_torque.json")), ("tx / rho", "ty / rho", "tz / rho"),
                     "GWS torque space at zero force", os.path.join(out, "gws_torque.png"))
+    # GraspIt!'s worst-case slices (older runs may not have them)
+    for name, labels, title in (("gws_force_worst", ("fx", "fy", "fz"), "GWS force space at the worst-case torque"),
+                                ("gws_torque_worst", ("tx / rho", "ty / rho", "tz / rho"),
+                                 "GWS torque space at the worst-case force")):
+        src = os.path.join(a.grasp_dir, name + ".json")
+        if os.path.exists(src):
+            polytope_figure(load_json(src), labels, title, os.path.join(out, name + ".png"))
     quality_figure(os.path.join(a.grasp_dir, "grasp.csv"), os.path.join(out, "grasp_quality.png"))
 
 

@@ -589,3 +589,43 @@ TEST(GraspKind, PrismaticAndRevoluteUnitsAreNotMixed) {
 }
 
 }  // namespace handsim
+
+namespace handsim {
+
+// GraspIt!'s four projections: the two worst-case slices lie in the GWS
+// recomputed from quality.json's contacts (a second computation): every vertex
+// of the force slice at torque tau0 = epsilon w_tau, taken with tau0, is on the
+// hull's boundary (max_k a_k·x + b_k = 0), and so for the torque slice at f0.
+// The worst disturbance is the negative of the worst-case wrench.
+TEST(GraspKind, WorstCaseSlicesLieOnTheRecomputedGwsBoundary) {
+  const std::string out = tempDir("worst_slices");
+  ASSERT_TRUE(run(shipped(), out).ok);
+  const json q = readJson(out + "/quality.json");
+  std::vector<GraspContact> cs;
+  for (const auto& c : q["contacts"]) {
+    GraspContact k;
+    for (int i = 0; i < 3; ++i) k.p_O[i] = c["p_O_m"][i], k.n_O[i] = c["n_O"][i];
+    k.mu = c["mu"];
+    cs.push_back(k);
+  }
+  const Eigen::Vector3d cog(q["cog_O_m"][0], q["cog_O_m"][1], q["cog_O_m"][2]);
+  const GraspWrenchSpace gws = computeL1Gws(cs, cog, q["max_radius_m"], q["cone_edges"]);
+  for (int i = 0; i < 6; ++i) EXPECT_EQ(q["worst_disturbance"][i].get<double>(), -q["worst_case_wrench"][i].get<double>());
+  // slice vertices come from a dual hull: on the boundary to Qhull's roundoff on O(1) wrenches
+  constexpr double kBoundaryTol = 1e-9;
+  for (const auto& [file, force_slice] : {std::pair{"gws_force_worst.json", true}, std::pair{"gws_torque_worst.json", false}}) {
+    const json s = readJson(out + "/" + file);
+    ASSERT_TRUE(s["empty_reason"].get<std::string>().empty()) << file << ": " << s["empty_reason"];
+    ASSERT_GE(s["vertices"].size(), 4u) << file;
+    const Eigen::Vector3d fixed(s["fixed"][0], s["fixed"][1], s["fixed"][2]);
+    for (const auto& v : s["vertices"]) {
+      Wrench6 x;
+      const Eigen::Vector3d p(v[0], v[1], v[2]);
+      x << (force_slice ? p : fixed), (force_slice ? fixed : p);
+      const double g = (gws.facet_normals.transpose() * x + gws.facet_offsets).maxCoeff();
+      EXPECT_NEAR(g, 0, kBoundaryTol) << file;
+    }
+  }
+}
+
+}  // namespace handsim

@@ -314,9 +314,11 @@ void GraspRun::sample(const SimTK::State& s, double* row) {
   }
 }
 
-ordered_json polytopeJson(const Polytope3& p, const std::string& what) {
+// A GWS slice; `fixed`: the torque (force slice) or force (torque slice) it is taken at.
+ordered_json polytopeJson(const Polytope3& p, const std::string& what, const Eigen::Vector3d& fixed = Eigen::Vector3d::Zero()) {
   ordered_json j;
   j["slice"] = what;
+  j["fixed"] = {fixed[0], fixed[1], fixed[2]};
   j["empty_reason"] = p.empty_reason;
   ordered_json v = ordered_json::array(), t = ordered_json::array();
   for (const auto& x : p.vertices) v.push_back({x[0], x[1], x[2]});
@@ -364,7 +366,10 @@ ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsRe
   qj["min_facet_margin"] = q.min_facet_margin;
   qj["volume"] = q.volume;
   const Wrench6& w = q.worst_direction;
+  // the nearest facet's unit normal w: the wrench direction the grasp applies worst
+  // (at most epsilon along it); the disturbance it resists worst is -w
   qj["worst_case_wrench"] = {w[0], w[1], w[2], w[3], w[4], w[5]};
+  qj["worst_disturbance"] = {-w[0], -w[1], -w[2], -w[3], -w[4], -w[5]};
   qj["degenerate_reason"] = q.degenerate_reason;
   qj["cone_edges"] = run.gc->cone_edges;
   qj["max_radius_m"] = run.max_radius_m;
@@ -417,6 +422,16 @@ void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
   out.files.emplace_back("gws_force.json",
                          polytopeJson(forceSpaceSlice(gws), "force space at zero torque (f per unit normal force)").dump() + "\n");
   out.files.emplace_back("gws_torque.json", polytopeJson(torqueSpaceSlice(gws), "torque space at zero force (tau / rho)").dump() + "\n");
+  // GraspIt!'s worst-case slices: through the boundary wrench epsilon * w, at its torque / its force
+  const Wrench6 w_eps = q.epsilon * q.worst_direction;
+  out.files.emplace_back("gws_force_worst.json",
+                         polytopeJson(forceSpaceSlice(gws, w_eps.tail<3>()), "force space at the worst-case torque (epsilon * w_tau)",
+                                      w_eps.tail<3>())
+                             .dump() + "\n");
+  out.files.emplace_back("gws_torque_worst.json",
+                         polytopeJson(torqueSpaceSlice(gws, w_eps.head<3>()), "torque space at the worst-case force (epsilon * w_f)",
+                                      w_eps.head<3>())
+                             .dump() + "\n");
 }
 
 class GraspKind : public ExperimentKind {
@@ -434,7 +449,8 @@ class GraspKind : public ExperimentKind {
     return c;
   }
   std::vector<std::string> extraFiles() const override {
-    return {"grasp.csv", "contacts.csv", "quality.json", "gws_force.json", "gws_torque.json"};
+    return {"grasp.csv", "contacts.csv", "quality.json", "gws_force.json", "gws_torque.json", "gws_force_worst.json",
+            "gws_torque_worst.json"};
   }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
   std::string plotCommand(const std::string& dir) const override { return "gws_figures.py " + dir; }
