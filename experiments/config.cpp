@@ -279,7 +279,7 @@ void checkTopLevel(const ConfigReader& r, const YAML::Node& root, const Experime
   for (const auto& k : kind.sharedSections()) used.push_back(k);
   r.checkKeys(root, "", known);
   for (const auto& kv : root) {
-    const std::string key = kv.first.as<std::string>();
+    const std::string key = r.keyName(kv.first, "");
     if (std::find(used.begin(), used.end(), key) == used.end())
       r.fail(kv.first, key, "not used by kind '" + kind.name() + "'");
   }

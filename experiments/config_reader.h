@@ -29,11 +29,17 @@ class ConfigReader {
     throw ConfigError(os.str());
   }
 
+  // A mapping key as text; a key that is itself a mapping or a list (YAML `? ...`) is refused.
+  std::string keyName(const YAML::Node& key, const std::string& path) const {
+    if (!key.IsScalar()) fail(key, path.empty() ? "(top level)" : path, "a key must be a plain name, not a mapping or a list");
+    return key.Scalar();
+  }
+
   // Every key of `node` must be in `allowed`; else name the nearest valid key.
   void checkKeys(const YAML::Node& node, const std::string& path, const std::vector<std::string>& allowed) const {
     if (!node.IsMap()) fail(node, path.empty() ? "(top level)" : path, "expected a mapping of keys");
     for (const auto& kv : node) {
-      const std::string key = kv.first.as<std::string>();
+      const std::string key = keyName(kv.first, path);
       if (std::find(allowed.begin(), allowed.end(), key) != allowed.end()) continue;
       std::string best;
       int best_d = 1 << 30;
@@ -127,7 +133,7 @@ class ConfigReader {
     if (!n) return out;
     if (!n.IsMap()) fail(n, join(path, key), "expected a mapping joint: value");
     for (const auto& kv : n) {
-      const std::string name = kv.first.as<std::string>();
+      const std::string name = keyName(kv.first, join(path, key));
       out[name] = scale * number(kv.second, join(path, key) + "." + name);
     }
     return out;

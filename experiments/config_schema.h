@@ -138,7 +138,10 @@ class Section {
     return field(key, d, [m, scale](const ConfigReader& r, const YAML::Node& v, const std::string& k, T& o) {
       if (!v.IsMap()) r.fail(v, k, "expected a mapping name: value");
       (o.*m).clear();
-      for (const auto& kv : v) (o.*m)[kv.first.as<std::string>()] = scale * r.number(kv.second, k + "." + kv.first.as<std::string>());
+      for (const auto& kv : v) {
+        const std::string name = r.keyName(kv.first, k);
+        (o.*m)[name] = scale * r.number(kv.second, k + "." + name);
+      }
       return v;
     });
   }
@@ -150,7 +153,10 @@ class Section {
         pj.all = r.number(v, k) * scale;
       } else {
         if (!v.IsMap()) r.fail(v, k, "expected a number or a mapping joint: number");
-        for (const auto& kv : v) pj.by_joint[kv.first.as<std::string>()] = scale * r.number(kv.second, k + "." + kv.first.as<std::string>());
+        for (const auto& kv : v) {
+          const std::string name = r.keyName(kv.first, k);
+          pj.by_joint[name] = scale * r.number(kv.second, k + "." + name);
+        }
       }
       o.*m = pj;
       return v;
@@ -163,7 +169,10 @@ class Section {
     return field(key, d, [m](const ConfigReader& r, const YAML::Node& v, const std::string& k, T& o) {
       if (!v.IsMap()) r.fail(v, k, "expected a mapping name: text");
       (o.*m).clear();
-      for (const auto& kv : v) (o.*m)[kv.first.as<std::string>()] = scalar(r, kv.second, k + "." + kv.first.as<std::string>());
+      for (const auto& kv : v) {
+        const std::string name = r.keyName(kv.first, k);
+        (o.*m)[name] = scalar(r, kv.second, k + "." + name);
+      }
       return v;
     });
   }

@@ -247,3 +247,15 @@ TEST(Config, ControllerKeysOfAnotherControllerKindAreRefused) {
   const std::string n = errorOf(kHand + "controller:\n  kind: none\n  omega_n_rad_per_s: 20\n");
   EXPECT_NE(n.find("controller.omega_n_rad_per_s: not used by controller kind 'none'"), std::string::npos) << n;
 }
+
+// Regression (fuzz_config): a YAML complex key (`? [a, b]`, a mapping or a list as
+// a key) escaped yaml-cpp's bad-conversion exception through the config reader
+// (std::terminate in a fuzzer, exit 1 without file:line in the CLI). Now a ConfigError.
+TEST(Config, ComplexYamlKeysAreRefusedWithFileAndLine) {
+  for (const std::string& text : {kHand + "? [a, b]\n: 1\n", kHand + "initial:\n  q_deg: {? [j1]: 1}\n",
+                                  kHand + "controller:\n  ? {kind: none}\n  : 2\n"}) {
+    const std::string msg = errorOf(text);
+    EXPECT_NE(msg.find("a key must be a plain name"), std::string::npos) << text << " -> " << msg;
+    EXPECT_NE(msg.find("config_test_tmp.yaml:"), std::string::npos) << msg;
+  }
+}

@@ -10,11 +10,19 @@ if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
 endif()
 set(HANDSIM_FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
 
-add_executable(fuzz_urdf fuzz_urdf.cpp ${PROJECT_SOURCE_DIR}/model/urdf_loader.cpp)
+# the URDF loader and what it calls (model/ only)
+add_executable(fuzz_urdf fuzz_urdf.cpp ${PROJECT_SOURCE_DIR}/model/urdf_loader.cpp ${PROJECT_SOURCE_DIR}/model/inertia_repair.cpp)
 target_link_libraries(fuzz_urdf PRIVATE SimTKcommon Eigen3::Eigen ${urdfdom_LIBRARIES})
 
-add_executable(fuzz_config fuzz_config.cpp ${PROJECT_SOURCE_DIR}/experiments/config.cpp)
-target_link_libraries(fuzz_config PRIVATE yaml-cpp)
+# parseConfig reaches every kind's own section, the object parser and the mesh
+# loader: the whole library, instrumented (the same source lists as `handsim`)
+add_executable(fuzz_config fuzz_config.cpp ${HANDSIM_MODEL_SOURCES} ${HANDSIM_CONTROL_SOURCES}
+               ${HANDSIM_CONTACT_SOURCES} ${HANDSIM_EXPERIMENTS_SOURCES})
+target_link_libraries(fuzz_config PRIVATE SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen handsim_cvode
+                      ${urdfdom_LIBRARIES} yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json
+                      Qhull::qhullcpp Qhull::qhull_r)
+target_compile_definitions(fuzz_config PRIVATE HANDSIM_VERSION="${PROJECT_VERSION}" HANDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                           HANDSIM_GIT_REV="${HANDSIM_GIT_REV}")
 
 # relative paths in the seed configs (../../model/hands/...) resolve as in experiments/configs/
 target_compile_definitions(fuzz_config PRIVATE HANDSIM_FUZZ_CONFIG_SOURCE="${PROJECT_SOURCE_DIR}/experiments/configs/fuzz.yaml")
