@@ -21,8 +21,9 @@ add_executable(fuzz_config fuzz_config.cpp ${HANDSIM_MODEL_SOURCES} ${HANDSIM_CO
 target_link_libraries(fuzz_config PRIVATE SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen handsim_cvode
                       ${urdfdom_LIBRARIES} yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json
                       Qhull::qhullcpp Qhull::qhull_r)
-target_compile_definitions(fuzz_config PRIVATE HANDSIM_VERSION="${PROJECT_VERSION}" HANDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                           HANDSIM_GIT_REV="${HANDSIM_GIT_REV}")
+target_compile_definitions(fuzz_config PRIVATE HANDSIM_VERSION="${PROJECT_VERSION}" HANDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# only the file that writes it (source properties are per directory): a new revision recompiles one file
+set_source_files_properties(${PROJECT_SOURCE_DIR}/experiments/runner.cpp PROPERTIES COMPILE_DEFINITIONS "HANDSIM_GIT_REV=\"${HANDSIM_GIT_REV}\"")
 
 # relative paths in the seed configs (../../model/hands/...) resolve as in experiments/configs/
 target_compile_definitions(fuzz_config PRIVATE HANDSIM_FUZZ_CONFIG_SOURCE="${PROJECT_SOURCE_DIR}/experiments/configs/fuzz.yaml")
