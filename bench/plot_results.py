@@ -36,7 +36,8 @@ def meta(path, name, rep):
     dur = m["config"]["duration_s"]
     wall = m["wall_time_s"]
     row = [name, rep, m["status"], dur, f"{wall:.4f}", f"{dur / wall:.2f}", i["name"], i["accuracy"], i["steps"],
-           i["rhs_evaluations"], i["jacobian_evaluations"], i["error_test_failures"], i["root_events"], m["samples"]]
+           i["rhs_evaluations"], i["jacobian_evaluations"], i["error_test_failures"], i["root_events"], m["samples"],
+           m.get("metrics", {}).get("peak_fn_N", "")]
     csv.writer(sys.stdout).writerow(row)
 
 
@@ -111,6 +112,59 @@ def fmt_ms(s):
     return f"{1e3 * fnum(s):.1f}"
 
 
+def micro_us(rows, name):
+    r = [r for r in rows if r["benchmark"] == name and r["aggregate"] in ("median", "single")]
+    return fnum(r[0]["cpu_ns"]) / 1e3 if r else math.nan
+
+
+def hand_scale(d, micro_rows, macro):
+    """The hand-scale table (issue 16): each target with its measured figure."""
+    out = ["### Hand scale (issue 16): targets and measured figures\n",
+           "| target | measured | met |", "|---|---|---|"]
+    best_wall = {}
+    for r in macro:
+        w = fnum(r["wall_s"])
+        if r["config"] not in best_wall or w < fnum(best_wall[r["config"]]["wall_s"]):
+            best_wall[r["config"]] = r
+    mj = read_csv(os.path.join(d, "mujoco_grasp.csv"))
+    mj4 = read_csv(os.path.join(d, "mujoco_grasp_dt1e-4.csv"))
+    mje = [r for r in mj if r["engine"].startswith("mujoco")]
+    hse = [r for r in mj if r["engine"].startswith("handsim")]
+    mug = best_wall.get("barrett_grasp_cylinder")
+    if mje and mug:
+        ratio = fnum(mug["wall_s"]) * 1e3 / fnum(mje[0]["wall_ms_best"])
+        out.append(f"| mug grasp `handsim run` <= 5x MuJoCo Euler 1 ms | {fnum(mug['wall_s']) * 1e3:.0f} ms vs "
+                   f"{fnum(mje[0]['wall_ms_best']):.0f} ms: {ratio:.1f}x | {'met' if ratio <= 5 else 'not met'} |")
+    if mje and hse:
+        ratio = fnum(hse[0]["wall_ms_best"]) / fnum(mje[0]["wall_ms_best"])
+        out.append(f"| mug grasp physics only (simulate, no quality/CSV) vs MuJoCo 1 ms | "
+                   f"{fnum(hse[0]['wall_ms_best']):.0f} ms vs {fnum(mje[0]['wall_ms_best']):.0f} ms: {ratio:.2f}x | "
+                   f"{'met' if ratio <= 5 else 'not met'} |")
+    if mj4:
+        m4 = [r for r in mj4 if r["engine"].startswith("mujoco")]
+        if m4 and hse:
+            out.append(f"| same, MuJoCo Euler 0.1 ms (1 ms is unstable after breakaway) | "
+                       f"{fnum(hse[0]['wall_ms_best']):.0f} ms vs {fnum(m4[0]['wall_ms_best']):.0f} ms: "
+                       f"{fnum(hse[0]['wall_ms_best']) / fnum(m4[0]['wall_ms_best']):.2f}x | - |")
+    c, u = micro_us(micro_rows, "BM_StateDerivative_Barrett/contacts:0"), micro_us(micro_rows, "BM_StateDerivative_BarrettUncoupled/contacts:0")
+    if c == c and u == u:
+        out.append(f"| coupled / uncoupled Barrett derivative <= 1.2 | {c:.1f} / {u:.1f} us = {c / u:.2f} | "
+                   f"{'met' if c / u <= 1.2 else 'not met'} |")
+    for n, bound, label in ((4, 500, "4"), (10, 2000, "10")):
+        t = micro_us(micro_rows, f"BM_EvaluateGraspEpsilon/contacts:{n}")
+        if t == t:
+            out.append(f"| epsilon, {label} contacts <= {bound / 1000:g} ms | {t / 1e3:.3f} ms | {'met' if t <= bound else 'not met'} |")
+    pc, pc1 = best_wall.get("barrett_paper_contact"), best_wall.get("barrett_paper_contact_1ms")
+    if pc and pc1:
+        rtf = fnum(pc1["real_time_factor"])
+        out.append(f"| paper contact, 1 ms samples, >= 100x real time, same peak | {rtf:.1f}x real time; peak "
+                   f"{fnum(pc1['peak_fn_N']):.4f} N (20 us samples: {fnum(pc['peak_fn_N']):.4f} N) | "
+                   f"{'met' if rtf >= 100 else 'not met'} (peak: "
+                   f"{'same' if abs(fnum(pc1['peak_fn_N']) - fnum(pc['peak_fn_N'])) < 1e-3 * fnum(pc['peak_fn_N']) else 'differs'}) |")
+    out.append("")
+    return out
+
+
 def report(d):
     import matplotlib
     matplotlib.use("Agg")
@@ -164,6 +218,8 @@ def report(d):
             out.append(f"| {name} | {r['integrator']} | {r['accuracy']} | {r['duration_s']} | {r['wall_s']} | "
                        f"{r['real_time_factor']} | {r['steps']} | {r['rhs_evaluations']} | {r['error_test_failures']} | {r['root_events']} |")
         out.append("")
+
+    out += hand_scale(d, micro_rows, macro)
 
     if hs:
         out.append("### Work-precision, planar finger into a wall (2 s; CPU ms; errors vs the reference)\n")

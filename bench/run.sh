@@ -17,7 +17,7 @@ mkdir -p "$OUT"
 PY=/usr/bin/python3
 
 cmake --build "$BUILD" -j2 --target handsim_cli handsim_work_precision micro_bench computed_torque_bench grasp_bench \
-  $(grep -q 'HANDSIM_BENCH_MUJOCO:BOOL=ON' "$BUILD/CMakeCache.txt" && echo handsim_mujoco_peer) >/dev/null
+  $(grep -q 'HANDSIM_BENCH_MUJOCO:BOOL=ON' "$BUILD/CMakeCache.txt" && echo handsim_mujoco_peer handsim_mujoco_grasp_peer) >/dev/null
 
 {
   echo "date: $(date -u +%Y-%m-%dT%H:%MZ)"
@@ -38,8 +38,13 @@ done
 $PY "$HERE/plot_results.py" micro "$TMP"/*_bench.json > "$OUT/micro.csv"
 
 echo "== macro (paper configs)"
-echo "config,repeat,status,duration_s,wall_s,real_time_factor,integrator,accuracy,steps,rhs_evaluations,jacobian_evaluations,error_test_failures,root_events,samples" > "$OUT/macro.csv"
-for cfg in "$ROOT"/experiments/configs/barrett_paper_*.yaml; do
+echo "config,repeat,status,duration_s,wall_s,real_time_factor,integrator,accuracy,steps,rhs_evaluations,jacobian_evaluations,error_test_failures,root_events,samples,peak_fn_N" > "$OUT/macro.csv"
+# the paper contact config again at 1 ms samples (the peak is located between samples),
+# and the mug grasp (hand scale)
+sed -e 's/^sample_interval_s: .*/sample_interval_s: 1.0e-3/' -e "s|\.\./\.\./model|$ROOT/model|" \
+  "$ROOT/experiments/configs/barrett_paper_contact.yaml" > "$TMP/barrett_paper_contact_1ms.yaml"
+for cfg in "$ROOT"/experiments/configs/barrett_paper_*.yaml "$TMP/barrett_paper_contact_1ms.yaml" \
+           "$ROOT/experiments/configs/barrett_grasp_cylinder.yaml"; do
   name=$(basename "$cfg" .yaml)
   for rep in 1 2 3; do
     "$BUILD/handsim" run "$cfg" --out "$TMP/macro_$name" >/dev/null
@@ -53,6 +58,11 @@ if [ -x "$BUILD/bench/handsim_mujoco_peer" ]; then
   echo "== MuJoCo peer"
   "$BUILD/bench/handsim_mujoco_peer" "$OUT/reference.csv" "$OUT/mujoco.csv" $QUICK
   rm -f "$OUT/mujoco.csv.mjcf.xml"
+  echo "== MuJoCo peer of the mug grasp (side by side with handsim's simulate)"
+  "$BUILD/bench/handsim_mujoco_grasp_peer" "$ROOT/experiments/configs/barrett_grasp_cylinder.yaml" --handsim \
+    --csv "$OUT/mujoco_grasp.csv" >/dev/null
+  "$BUILD/bench/handsim_mujoco_grasp_peer" "$ROOT/experiments/configs/barrett_grasp_cylinder.yaml" --dt 1e-4 \
+    --csv "$OUT/mujoco_grasp_dt1e-4.csv" >/dev/null
 fi
 
 echo "== sweeps"

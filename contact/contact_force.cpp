@@ -244,6 +244,16 @@ std::vector<ContactReport> ContactModel::report(const SimTK::State& state) const
   return out;
 }
 
+std::vector<double> ContactModel::normalForces(const SimTK::State& state) const {
+  std::vector<double> out;
+  out.reserve(numPairs());
+  const ModeVector& mode = modes(*data_, state);
+  int pair = 0;
+  for (const ResolvedPoint& pt : data_->points)
+    for (const PlacedObject& obj : data_->objects) out.push_back(pairForce(*data_, state, pt, obj, mode[pair++]).Fn);
+  return out;
+}
+
 void ContactModel::checkInitialState(const SimTK::State& state) const {
   const std::vector<double> d = signedDistances(state);
   for (int i = 0; i < numPairs(); ++i) {
@@ -299,6 +309,23 @@ EventFunctions ContactModel::eventFunctions() const {
   ev.on_end = [data](SimTK::State& state) {
     ModeVector& mode = updModes(*data, state);
     std::fill(mode.begin(), mode.end(), static_cast<int>(kAuto));
+  };
+  return ev;
+}
+
+EventFunctions ContactModel::eventFunctionsWithForceMonitor(
+    std::function<void(double t_s, int pair, double fn_N)> on_force) const {
+  EventFunctions ev = eventFunctions();
+  ev.num_monitored = numPairs();
+  const ContactModel self = *this;  // shares data_
+  ev.monitored = [self](const SimTK::State& s, double* v) {
+    const std::vector<double> fn = self.normalForces(s);
+    std::copy(fn.begin(), fn.end(), v);
+  };
+  ev.on_extremum = [self, on_force](const SimTK::State& s, const int* dirs) {
+    const std::vector<double> fn = self.normalForces(s);
+    for (size_t j = 0; j < fn.size(); ++j)
+      if (dirs[j] != 0) on_force(s.getTime(), static_cast<int>(j), fn[j]);
   };
   return ev;
 }

@@ -58,6 +58,8 @@ struct ContactReport {
 /// with hooks for a hybrid integrator that latches discrete modes between
 /// events (so the force law is smooth inside each integration segment).
 struct EventFunctions {
+  /// Monitored maxima within this fraction of the running maximum are located.
+  static constexpr double kMonitorBand = 1e-3;
   int count = 0;
   std::function<void(const SimTK::State&, double* g)> eval;
   /// Start of a run: latch modes from the state.
@@ -66,6 +68,19 @@ struct EventFunctions {
   std::function<void(SimTK::State&, const int* dirs)> on_root;
   /// End of a run: back to the automatic (unlatched) behaviour.
   std::function<void(SimTK::State&)> on_end;
+
+  /// Maximum monitors (optional): values v_j(state), j < num_monitored,
+  /// realized to Velocity (e.g. contact normal forces), smooth between events.
+  /// A root-finding integrator (CVODE) locates each new running maximum of
+  /// v_j > 0 as a root of dv_j/dt on its continuous solution (local maxima
+  /// below (1 - kMonitorBand) of the maximum so far are skipped) and reports the
+  /// values at every switching event, without changing the solution. It calls
+  /// on_extremum with the state there (realized to Acceleration) and dirs[j] =
+  /// -1 (a located maximum of v_j), 2 (v_j at a switching event, before the
+  /// switch takes effect), 0 (nothing for v_j).
+  int num_monitored = 0;
+  std::function<void(const SimTK::State&, double* v)> monitored;
+  std::function<void(const SimTK::State&, const int* dirs)> on_extremum;
 };
 
 class ContactModel {
@@ -109,6 +124,17 @@ class ContactModel {
   /// beyond δ = 0 until CVODE locates the crossing, so no step straddles the
   /// jump of the paper's law (Be δ̇ at δ = 0).
   EventFunctions eventFunctions() const;
+
+  /// eventFunctions() with every pair's normal force monitored: `on_force(t_s,
+  /// pair, Fn_N)` receives each new running maximum the integrator locates and
+  /// the forces at every onset/release (before the switch: e.g. the pull of the
+  /// paper's unclamped law just before release). CVODE only; the Simbody
+  /// integrators see the samples alone.
+  EventFunctions eventFunctionsWithForceMonitor(std::function<void(double t_s, int pair, double fn_N)> on_force) const;
+
+  /// Normal force Fn of every pair (N, the law's value in the pair's current
+  /// mode: may be < 0 for the paper's unclamped law); state realized to Velocity.
+  std::vector<double> normalForces(const SimTK::State& state) const;
 
   struct Data;
 

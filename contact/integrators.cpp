@@ -3,6 +3,7 @@
 #include <chrono>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <stdexcept>
@@ -142,6 +143,11 @@ SimulationResult runSimbody(const HandModel& model, SimTK::State& state, const S
 
 // ---- CVODE ------------------------------------------------------------------
 
+// Time step (s) of the central difference giving a monitored value's rate.
+constexpr double kMonitorStep_s = 1e-8;
+// Bias of a monitored rate (per second, times 1 + |v|): see monitorRates.
+constexpr double kMonitorRateBias_per_s = 1e-9;
+
 // Simbody side of the CVODE problem: y = (q, u, z) copied into a scratch State.
 struct SimbodyOde {
   const SimTK::MultibodySystem* system = nullptr;
@@ -173,18 +179,56 @@ struct SimbodyOde {
     return 0;
   }
 
-  // g_i(t, y): switching functions (signed contact distances)
+  // g_i(t, y): switching functions (signed contact distances), then the
+  // monitored values' rates dv_j/dt
   int roots(double t, const double* y, double* g) {
     try {
       load(t, y);
       system->realize(state, SimTK::Stage::Position);
       events->eval(state, g);
+      if (events->num_monitored > 0) {
+        system->realize(state, SimTK::Stage::Velocity);
+        monitorRates(g + events->count);
+      }
     } catch (const std::exception& e) {
       error = e.what();
       return -1;
     }
     return 0;
   }
+
+  // g_j = dv_j/dt + b_j where v_j > 0 is within kMonitorBand of its running
+  // maximum, else +1 (no root). The bias b_j = kMonitorRateBias (1 + |v_j|) puts
+  // the root just past the maximum (v lower by b²/2|v̈|, below rounding), so g is
+  // not zero on both sides of it. dv/dt = ∇v · ẏ (chain rule along the vector
+  // field), by a central difference [v(y + h ẏ) - v(y - h ẏ)] / 2h, h =
+  // kMonitorStep_s: truncation O((h/τ)²) for a time scale τ, rounding O(ε τ / h).
+  void monitorRates(double* g) {
+    const int nm = events->num_monitored;
+    std::vector<double> v(nm), v_plus(nm), v_minus(nm);
+    events->monitored(state, v.data());
+    bool any = false;
+    for (int j = 0; j < nm; ++j) any |= candidate(j, v[j]);
+    if (any) {
+      system->realize(state, SimTK::Stage::Acceleration);
+      for (double sign : {+1.0, -1.0}) {
+        shifted = state;
+        shifted.updY() += (sign * kMonitorStep_s) * state.getYDot();
+        shifted.setTime(state.getTime() + sign * kMonitorStep_s);
+        system->realize(shifted, SimTK::Stage::Velocity);
+        events->monitored(shifted, sign > 0 ? v_plus.data() : v_minus.data());
+      }
+    }
+    for (int j = 0; j < nm; ++j)
+      g[j] = candidate(j, v[j]) ? (v_plus[j] - v_minus[j]) / (2.0 * kMonitorStep_s) +
+                                      kMonitorRateBias_per_s * (1.0 + std::abs(v[j]))
+                                : 1.0;
+  }
+  bool candidate(int j, double v) const {
+    return v > 0 && v >= running_max[j] - EventFunctions::kMonitorBand * std::abs(running_max[j]);
+  }
+  std::vector<double> running_max;  // per monitored value: the largest located maximum
+  SimTK::State shifted;  // scratch for monitorRates
 
   // corr = project(y) - y (System::project onto position and velocity constraints)
   int project(double t, const double* y, double* corr) {
@@ -201,6 +245,25 @@ struct SimbodyOde {
   }
 };
 
+// At a root: a located new maximum of a monitored value updates its running
+// maximum; at a switching event every value is reported (before the switch).
+// Returns true if the root was a monitored maximum only (no switching event).
+bool reportMonitored(const EventFunctions& ev, SimbodyOde& ode, const SimTK::State& state, const int* dirs) {
+  const bool switching = std::any_of(dirs, dirs + ev.count, [](int d) { return d != 0; });
+  if (ev.num_monitored == 0) return false;
+  std::vector<int> what(ev.num_monitored, switching ? 2 : 0);
+  std::vector<double> v(ev.num_monitored);
+  ev.monitored(state, v.data());
+  for (int j = 0; j < ev.num_monitored; ++j) {
+    if (dirs[ev.count + j] >= 0 || !(v[j] > ode.running_max[j])) continue;  // not a new maximum
+    ode.running_max[j] = v[j];
+    what[j] = -1;
+  }
+  if (ev.on_extremum && std::any_of(what.begin(), what.end(), [](int d) { return d != 0; }))
+    ev.on_extremum(state, what.data());
+  return !switching;
+}
+
 SimulationResult runCvode(const HandModel& model, SimTK::State& state, const SimulationOptions& o,
                           const SampleCallback& on_sample) {
   const SimTK::MultibodySystem& system = model.system();
@@ -216,11 +279,12 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
   ode.system = &system;
   ode.events = &o.events;
   ode.constraint_tolerance = o.constraint_tolerance;
+  ode.running_max.assign(o.events.num_monitored, -std::numeric_limits<double>::infinity());
   cvode::Problem problem;
   problem.n = n;
   problem.rhs = [&ode](double t, const double* y, double* yd) { return ode.rhs(t, y, yd); };
-  problem.num_roots = o.events.count;
-  if (o.events.count > 0) problem.roots = [&ode](double t, const double* y, double* g) { return ode.roots(t, y, g); };
+  problem.num_roots = o.events.count + o.events.num_monitored;
+  if (problem.num_roots > 0) problem.roots = [&ode](double t, const double* y, double* g) { return ode.roots(t, y, g); };
   if (has_constraints)
     problem.project = [&ode](double t, const double* y, double* c) { return ode.project(t, y, c); };
   cvode::Settings settings;
@@ -235,7 +299,7 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
   ode.state = state;
   std::vector<double> y(n);
   for (int i = 0; i < n; ++i) y[i] = state.getY()[i];
-  std::vector<int> dirs(std::max(o.events.count, 1));
+  std::vector<int> dirs(std::max(problem.num_roots, 1));
 
   // state <- y(t), projected, realized to Acceleration
   auto storeState = [&](double t) {
@@ -284,11 +348,15 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
         for (int i = 0; i < n; ++i)
           if (!std::isfinite(y[i])) return finish(RunStatus::Failed, "non-finite state (NaN/Inf)");
         if (flag == cvode::Solver::Flag::Root) {
-          // restart BDF at order 1 from the (projected) root state
-          ++res.stats.root_events;
-          res.root_times_s.push_back(t);
           storeState(t);
           solver->rootInfo(dirs.data());
+          if (reportMonitored(o.events, ode, state, dirs.data())) {
+            ++res.stats.monitor_roots;
+            continue;  // a located maximum only: the solution goes on unchanged
+          }
+          // a switching event: restart BDF at order 1 from the (projected) root state
+          ++res.stats.root_events;
+          res.root_times_s.push_back(t);
           if (o.events.on_root) o.events.on_root(state, dirs.data());
           ode.state = state;  // the scratch state carries the latched modes
           for (int i = 0; i < n; ++i) y[i] = state.getY()[i];

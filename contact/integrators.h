@@ -46,6 +46,7 @@ struct IntegratorStats {
   long convergence_failures = 0;
   long projections = 0;
   long root_events = 0;             ///< CVODE roots located
+  long monitor_roots = 0;           ///< CVODE: extrema of monitored values located (no restart)
   double wall_time_s = 0;
 };
 

@@ -4,17 +4,54 @@
 
 namespace handsim {
 
+namespace {
+// Each metric once: its summary.csv name and its value.
+struct MetricField {
+  const char* name;
+  double (*value)(const RunMetrics&);
+};
+const std::vector<MetricField>& metricFields() {
+  static const std::vector<MetricField> fields{
+      {"peak_fn_N", [](const RunMetrics& m) { return m.peak_fn_N; }},
+      {"t_peak_s", [](const RunMetrics& m) { return m.t_peak_s; }},
+      {"min_fn_N", [](const RunMetrics& m) { return m.min_fn_N; }},
+      {"t_min_s", [](const RunMetrics& m) { return m.t_min_s; }},
+      {"steady_fn_N", [](const RunMetrics& m) { return m.steady_fn_N; }},
+      {"rms_joint_error_rad", [](const RunMetrics& m) { return m.rms_joint_error_rad; }},
+      {"final_joint_error_rad", [](const RunMetrics& m) { return m.final_joint_error_rad; }},
+      {"rms_tip_error_m", [](const RunMetrics& m) { return m.rms_tip_error_m; }},
+      {"final_tip_error_m", [](const RunMetrics& m) { return m.final_tip_error_m; }},
+      {"overshoot_rad", [](const RunMetrics& m) { return m.overshoot_rad; }},
+      {"settling_time_s", [](const RunMetrics& m) { return m.settling_time_s; }},
+      {"saturated_samples", [](const RunMetrics& m) { return static_cast<double>(m.saturated_samples); }}};
+  return fields;
+}
+}  // namespace
+
 const std::vector<std::string>& metricNames() {
-  static const std::vector<std::string> names{
-      "peak_fn_N",           "t_peak_s",        "steady_fn_N",       "rms_joint_error_rad",
-      "final_joint_error_rad", "rms_tip_error_m", "final_tip_error_m", "overshoot_rad",
-      "settling_time_s",     "saturated_samples"};
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const MetricField& f : metricFields()) n.push_back(f.name);
+    return n;
+  }();
   return names;
 }
 
 std::vector<double> metricValues(const RunMetrics& m) {
-  return {m.peak_fn_N,       m.t_peak_s,          m.steady_fn_N,   m.rms_joint_error_rad, m.final_joint_error_rad,
-          m.rms_tip_error_m, m.final_tip_error_m, m.overshoot_rad, m.settling_time_s,     double(m.saturated_samples)};
+  std::vector<double> v;
+  for (const MetricField& f : metricFields()) v.push_back(f.value(m));
+  return v;
+}
+
+void MetricsAccumulator::addForce(double t_s, double fn_N) {
+  if (fn_N > m_.peak_fn_N) {
+    m_.peak_fn_N = fn_N;
+    m_.t_peak_s = t_s;
+  }
+  if (fn_N < m_.min_fn_N) {
+    m_.min_fn_N = fn_N;
+    m_.t_min_s = t_s;
+  }
 }
 
 MetricsAccumulator::MetricsAccumulator(double duration_s, std::vector<double> q0, std::vector<double> qf)
@@ -35,10 +72,7 @@ void MetricsAccumulator::add(double t, const std::vector<double>& e, const std::
   double total = 0;
   for (double f : fn) {
     total += f;
-    if (f > m_.peak_fn_N) {
-      m_.peak_fn_N = f;
-      m_.t_peak_s = t;
-    }
+    addForce(t, f);
   }
   if (!fn.empty() && t >= 0.9 * duration_s_) {
     steady_sum_ += total;

@@ -9,8 +9,10 @@ namespace handsim {
 
 struct RunMetrics {
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-  double peak_fn_N = 0;          ///< max normal force over contacts and samples
+  double peak_fn_N = 0;          ///< max normal force over contacts, samples and located extrema
   double t_peak_s = kNaN;        ///< time of that peak
+  double min_fn_N = 0;           ///< min normal force (< 0: the unclamped law pulled)
+  double t_min_s = kNaN;         ///< time of that minimum
   double steady_fn_N = kNaN;     ///< mean total normal force over the last 10% of the run
   double rms_joint_error_rad = kNaN;    ///< RMS over time and DOFs of q_des - q
   double final_joint_error_rad = kNaN;  ///< max |q_des - q| at the last sample
@@ -35,6 +37,10 @@ class MetricsAccumulator {
   /// Cartesian errors |p_des - p| (may be empty), contact normal forces.
   void add(double t_s, const std::vector<double>& joint_error, const std::vector<double>& q,
            const std::vector<double>& tip_error_m, const std::vector<double>& fn_N, bool saturated);
+
+  /// One normal force value off the sample grid (an extremum located by the
+  /// integrator): updates peak_fn_N / min_fn_N and their times.
+  void addForce(double t_s, double fn_N);
 
   RunMetrics finish() const;
 

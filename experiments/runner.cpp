@@ -88,6 +88,7 @@ ordered_json integratorJson(const Config& cfg, const IntegratorStats& st) {
   j["convergence_failures"] = st.convergence_failures;
   j["projections"] = st.projections;
   j["root_events"] = st.root_events;
+  j["extrema_located"] = st.monitor_roots;
   return j;
 }
 

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "contact_test_util.h"
+#include "model/urdf_loader.h"
 
 namespace handsim {
 namespace {
@@ -102,6 +103,96 @@ TEST(Integrators, CvodeLocatesContactOnsetAtTheAnalyticTime) {
   EXPECT_NEAR(res.root_times_s[0], t_star, kEventTimeTol_s);
   std::printf("first contact: CVODE %.12f s, analytic %.12f s, diff %.2e s\n", res.root_times_s[0], t_star,
               res.root_times_s[0] - t_star);
+}
+
+// A slider of mass m (one prismatic joint along x, no gravity) moving at v0
+// hits a wall Ke, Be at x = xw. In contact m δ̈ = -Ke δ - Be δ̇, δ(0) = 0,
+// δ̇(0) = v0: δ = (v0/ωd) e^{-ζωn t} sin ωd t, and the force F = Ke δ + Be δ̇.
+struct SliderImpact {
+  double mass_kg = 0.05, v0_m_per_s = 0.5, Ke_N_per_m = 1e7, Be_N_s_per_m = 0;
+  double x_wall_m = 0.0101;  // the slider starts at x = 0
+  // closed form F(τ), τ = time since contact
+  double force_N(double tau_s) const {
+    const double wn = std::sqrt(Ke_N_per_m / mass_kg), zeta = Be_N_s_per_m / (2 * std::sqrt(Ke_N_per_m * mass_kg));
+    const double wd = wn * std::sqrt(1 - zeta * zeta), a = zeta * wn;
+    const double d = v0_m_per_s / wd * std::exp(-a * tau_s) * std::sin(wd * tau_s);
+    const double dd = v0_m_per_s / wd * std::exp(-a * tau_s) * (wd * std::cos(wd * tau_s) - a * std::sin(wd * tau_s));
+    return Ke_N_per_m * d + Be_N_s_per_m * dd;
+  }
+  // max of F over the first half period, by golden-section search on the closed form
+  double closedFormPeak_N() const {
+    const double half_period_s = M_PI * std::sqrt(mass_kg / Ke_N_per_m);
+    double lo = 0, hi = half_period_s;
+    const double r = (std::sqrt(5.0) - 1) / 2;
+    for (int i = 0; i < 200; ++i) {
+      const double m1 = hi - r * (hi - lo), m2 = lo + r * (hi - lo);
+      (force_N(m1) < force_N(m2) ? lo : hi) = force_N(m1) < force_N(m2) ? m1 : m2;
+    }
+    return force_N(0.5 * (lo + hi));
+  }
+};
+
+// The located peak of a sampled-at-1-ms run, and the largest sampled force.
+struct PeakRun {
+  double located_peak_N = 0, sampled_peak_N = 0;
+  long extrema_located = 0;
+};
+
+PeakRun runSliderImpact(const SliderImpact& sc, double sample_dt_s) {
+  const std::string urdf =
+      "<robot name='slider'><link name='base'/>"
+      "<link name='slider'><inertial><mass value='" + std::to_string(sc.mass_kg) +
+      "'/><inertia ixx='1e-5' iyy='1e-5' izz='1e-5' ixy='0' ixz='0' iyz='0'/></inertial></link>"
+      "<joint name='x' type='prismatic'><parent link='base'/><child link='slider'/><axis xyz='1 0 0'/>"
+      "<limit lower='-1' upper='1' effort='10' velocity='10'/></joint></robot>";
+  ModelOptions mo;
+  mo.gravity_W = SimTK::Vec3(0);
+  mo.joint_limit_stops = false;
+  HandModel model(parseUrdfString(urdf, "slider.urdf"), mo);
+  ContactOptions copt;
+  copt.law.clamp_nonnegative = false;  // the paper's law
+  copt.friction = false;
+  ContactModel contact(model, {makeWall("wall", SimTK::Vec3(sc.x_wall_m, 0, 0), SimTK::UnitVec3(-1, 0, 0),
+                                        material(sc.Ke_N_per_m, sc.Be_N_s_per_m))},
+                       {fingertipPoint("slider")}, copt);
+  model.finalize();
+  SimTK::State s = model.makeState();
+  setActuatedU(model, s, SimTK::Vector(1, sc.v0_m_per_s));
+  PeakRun run;
+  SimulationOptions sim;
+  sim.integrator = "cvode";
+  sim.t_final_s = 0.05;
+  sim.sample_dt_s = sample_dt_s;
+  sim.accuracy = 1e-8;
+  sim.events = contact.eventFunctionsWithForceMonitor(
+      [&](double, int, double fn_N) { run.located_peak_N = std::max(run.located_peak_N, fn_N); });
+  const SimulationResult res = simulate(model, s, sim, [&](const SimTK::State& st) {
+    run.sampled_peak_N = std::max(run.sampled_peak_N, contact.report(st)[0].normal_force_N);
+  });
+  EXPECT_EQ(res.status, RunStatus::Ok) << res.reason;
+  run.extrema_located = res.stats.monitor_roots;
+  return run;
+}
+
+TEST(Integrators, CvodeLocatesTheImpactPeakForceBetweenSamples) {
+  // undamped: the closed form v0 sqrt(Ke m) = 353.6 N, twice (golden search and formula)
+  SliderImpact undamped;
+  EXPECT_NEAR(undamped.closedFormPeak_N(), undamped.v0_m_per_s * std::sqrt(undamped.Ke_N_per_m * undamped.mass_kg),
+              1e-9 * undamped.closedFormPeak_N());
+  SliderImpact damped = undamped;
+  damped.Be_N_s_per_m = 100;  // ζ = 0.07
+  // the impact lasts π sqrt(m/Ke) = 0.22 ms: 1 ms samples never see it
+  constexpr double kPeakRelTol = 1e-6;  // accuracy 1e-8: located on CVODE's continuous solution
+  for (const SliderImpact& sc : {undamped, damped}) {
+    const double oracle_N = sc.closedFormPeak_N();
+    const PeakRun coarse = runSliderImpact(sc, 1e-3), fine = runSliderImpact(sc, 1e-5);
+    EXPECT_NEAR(coarse.located_peak_N, oracle_N, kPeakRelTol * oracle_N) << "Be " << sc.Be_N_s_per_m;
+    EXPECT_NEAR(fine.located_peak_N, oracle_N, kPeakRelTol * oracle_N) << "Be " << sc.Be_N_s_per_m;
+    EXPECT_LT(coarse.sampled_peak_N, 0.5 * oracle_N);  // what samples alone would report
+    EXPECT_GE(coarse.extrema_located, 1);
+    std::printf("Be %g: closed form %.9f N, located (1 ms samples) %.9f N, (10 us) %.9f N, sampled max %.3f N\n",
+                sc.Be_N_s_per_m, oracle_N, coarse.located_peak_N, fine.located_peak_N, coarse.sampled_peak_N);
+  }
 }
 
 TEST(Integrators, CvodeCpodesAndRkMersonAgreeOnAContactRun) {

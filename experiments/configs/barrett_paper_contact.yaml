@@ -2,11 +2,18 @@
 # Table II-like targets of F3 (15°, 30°) runs into a fixed stiff object at x = xe
 # (eqs. 11-13: Fe = Ke (x - xe) + Be xdot while in contact, tau = ... - Jᵀ Fe).
 # What sets the peak force: the controller does not know about the wall, so the fingertip
-# hits it at about v = 0.52 m/s; the impact peak is about v sqrt(Ke m_eff) (m_eff, the
-# finger's effective mass along the wall normal, is about 0.011 kg here). With
-# Ke = 1e7 N/m that is of the order of the paper's ~175 N ("large enough to damage the
-# joint motor or object"); the steady force afterwards is the controller's blocked
-# effort, far smaller. See stiffness_sweep.yaml for the dependence on Ke.
+# hits it at about v = 0.52 m/s; undamped, the impact peak is v sqrt(Ke m_eff) with m_eff
+# = 0.0141 kg, the finger's effective mass along the wall normal at the impact pose
+# (q = 27.2°, 42.2°): 195 N (Be = 0 gives 195.0 N). The damper Be lowers the continuous
+# peak to 177.9 N, located by the integrator between samples (peak_fn_N in meta.json);
+# the 20 µs samples of trajectory.csv read 174.3 N at their largest.
+# A calibration, not a reproduction: the paper's gains, Ke, Be and xe were lost in the
+# OCR, so these values were chosen to land near its "about 175 N" ("large enough to
+# damage the joint motor or object"). With barrett_paper_joint.yaml's own gains
+# (omega_n = 20 rad/s, T = 0.2 s) the same wall gives 46.9 N.
+# The paper's law is the unclamped `linear`: it pulls while the finger separates
+# (min_fn_N = -21.0 N just before release, located at the release event); set
+# law: linear_clamped for a wall that never pulls. See stiffness_sweep.yaml for Ke.
 hand:
   urdf: ../../model/hands/planar_finger.urdf
 initial:
@@ -35,4 +42,4 @@ integrator:
   name: cvode
   accuracy: 1.0e-6
 duration_s: 0.5
-sample_interval_s: 2.0e-5       # resolves the impact, which lasts about pi sqrt(m_eff/Ke) ~ 0.15 ms at Ke = 1e7
+sample_interval_s: 2.0e-5       # for the figures: draws the impact (pi sqrt(m_eff/Ke) ~ 0.12 ms); the peak itself does not need it

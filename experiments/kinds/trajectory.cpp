@@ -84,11 +84,19 @@ struct TrajectoryRun : ExperimentRun {
 
   const HandModel& model() const override { return *plant; }
   SimTK::State& state() override { return s0; }
-  EventFunctions events() const override { return contacts ? contacts->eventFunctions() : EventFunctions{}; }
+  EventFunctions events() const override;
   std::vector<std::string> columns() const override;
   void sample(const SimTK::State& s, double* row) override;
   void finish(const SimTK::State* final_state, RunResults& out) override;
 };
+
+// Contact onset/release, and the normal forces located between samples: each new
+// running maximum (the peak) and the values at onset/release (the pull before release).
+EventFunctions TrajectoryRun::events() const {
+  if (!contacts) return {};
+  MetricsAccumulator* acc = metrics.get();
+  return contacts->eventFunctionsWithForceMonitor([acc](double t_s, int, double fn_N) { acc->addForce(t_s, fn_N); });
+}
 
 HandController* addCartesianController(const Config& cfg, TrajectoryRun& run, const JointGains& gains,
                                        const ControllerOptions& copt) {
