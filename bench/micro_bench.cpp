@@ -16,6 +16,7 @@
 #include "contact/contact_force.h"
 #include "contact/spring_damper.h"
 #include "control/computed_torque.h"
+#include "model/reduced_dynamics.h"
 #include "model/urdf_loader.h"
 
 using namespace handsim;
@@ -30,6 +31,7 @@ struct Setup {
   SimTK::Vec3 wall_normal_W;             // outward; the points lie on its inner side
   double q_rad;                          // every actuated q
   bool coupled = true;                   // enforce <mimic> (Constraint::CoordinateCoupler)
+  bool reduced = false;                  // coupled, ẏ by model/reduced_dynamics.h (as CVODE runs)
 };
 
 Setup planarSetup() {
@@ -43,6 +45,11 @@ Setup barrettSetup() {
           SimTK::Vec3(0, 0, -1), 0.4};
 }
 
+Setup barrettReducedSetup() {
+  Setup s = barrettSetup();
+  s.reduced = true;
+  return s;
+}
 Setup barrettUncoupledSetup() {
   Setup s = barrettSetup();
   s.coupled = false;
@@ -102,10 +109,23 @@ void stateDerivative(benchmark::State& bs, const Setup& su) {
     for (const ContactReport& r : contact->report(s)) active += r.active ? 1 : 0;
   if (active != n) bs.SkipWithError("not every contact point is active");
   const double q0 = s.getQ()[0];
-  for (auto _ : bs) {
-    s.updQ()[0] = q0;  // invalidates Stage::Position: the full ẏ is recomputed
-    model.system().realize(s, SimTK::Stage::Acceleration);
-    benchmark::DoNotOptimize(s.getUDot()[0]);
+  if (su.reduced) {
+    // couplers disabled in the scratch state; u̇ = u̇_free - M⁻¹ Gᵀ (G M⁻¹ Gᵀ)⁻¹ G u̇_free
+    const CouplingRows rows = couplingRows(model, s);
+    for (int k = 0; k < model.numCouplings(); ++k) model.coupler(model.couplerJoint(k)).disable(s);
+    SimTK::Vector udot;
+    for (auto _ : bs) {
+      s.updQ()[0] = q0;
+      model.system().realize(s, SimTK::Stage::Acceleration);
+      coupledUDot(model, s, rows, udot);
+      benchmark::DoNotOptimize(udot[0]);
+    }
+  } else {
+    for (auto _ : bs) {
+      s.updQ()[0] = q0;  // invalidates Stage::Position: the full ẏ is recomputed
+      model.system().realize(s, SimTK::Stage::Acceleration);
+      benchmark::DoNotOptimize(s.getUDot()[0]);
+    }
   }
   bs.counters["active_contacts"] = active;
 }
@@ -115,6 +135,10 @@ BENCHMARK(BM_StateDerivative_Planar)->ArgName("contacts")->Arg(0)->Arg(1)->Arg(3
 
 void BM_StateDerivative_Barrett(benchmark::State& bs) { stateDerivative(bs, barrettSetup()); }
 BENCHMARK(BM_StateDerivative_Barrett)->ArgName("contacts")->Arg(0)->Arg(1)->Arg(3);
+
+// the coupled hand, ẏ in reduced coordinates (CVODE's derivative)
+void BM_StateDerivative_BarrettReduced(benchmark::State& bs) { stateDerivative(bs, barrettReducedSetup()); }
+BENCHMARK(BM_StateDerivative_BarrettReduced)->ArgName("contacts")->Arg(0)->Arg(1)->Arg(3);
 
 // 8 independent joints: the same hand without the three mimic couplers
 void BM_StateDerivative_BarrettUncoupled(benchmark::State& bs) { stateDerivative(bs, barrettUncoupledSetup()); }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "contact/sundials/cvode_backend.h"
+#include "model/reduced_dynamics.h"
 
 namespace handsim {
 
@@ -150,11 +151,36 @@ constexpr double kMonitorRateBias_per_s = 1e-9;
 
 // Simbody side of the CVODE problem: y = (q, u, z) copied into a scratch State.
 struct SimbodyOde {
+  const HandModel* model = nullptr;
   const SimTK::MultibodySystem* system = nullptr;
   const EventFunctions* events = nullptr;
   double constraint_tolerance = 1e-10;
-  SimTK::State state;
+  bool reduced = false;   // couplings by model/reduced_dynamics.h: `state` has its couplers disabled
+  SimTK::State state;     // scratch for ẏ and g
+  SimTK::State coupled;   // scratch for the projection (couplers as in the run)
+  CouplingRows rows;      // the run's enabled couplings
+  SimTK::Vector ydot, udot;
   std::string error;  // exception text from a callback
+
+  // the scratch states from the run's state (at the start and after each event)
+  void reset(const SimTK::State& run_state) {
+    state = run_state;
+    coupled = run_state;
+    if (!reduced) return;
+    rows = couplingRows(*model, run_state);
+    for (int k = 0; k < model->numCouplings(); ++k) model->coupler(model->couplerJoint(k)).disable(state);
+    system->realize(state, SimTK::Stage::Instance);
+  }
+
+  // ẏ = (q̇, u̇, ż) at the loaded state; u̇ of the couplings in reduced mode
+  const SimTK::Vector& derivative() {
+    system->realize(state, SimTK::Stage::Acceleration);
+    if (!reduced) return state.getYDot();
+    ydot = state.getYDot();
+    coupledUDot(*model, state, rows, udot);
+    ydot(state.getNQ(), state.getNU()) = udot;
+    return ydot;
+  }
 
   void load(double t, const double* y) {
     state.setTime(t);
@@ -166,8 +192,7 @@ struct SimbodyOde {
   int rhs(double t, const double* y, double* ydot) {
     try {
       load(t, y);
-      system->realize(state, SimTK::Stage::Acceleration);
-      const SimTK::Vector& Yd = state.getYDot();
+      const SimTK::Vector& Yd = derivative();
       for (int i = 0; i < Yd.size(); ++i) {
         ydot[i] = Yd[i];
         if (!std::isfinite(ydot[i])) return 1;  // recoverable: CVODE retries with a smaller step
@@ -210,10 +235,10 @@ struct SimbodyOde {
     bool any = false;
     for (int j = 0; j < nm; ++j) any |= candidate(j, v[j]);
     if (any) {
-      system->realize(state, SimTK::Stage::Acceleration);
+      const SimTK::Vector& Yd = derivative();
       for (double sign : {+1.0, -1.0}) {
         shifted = state;
-        shifted.updY() += (sign * kMonitorStep_s) * state.getYDot();
+        shifted.updY() += (sign * kMonitorStep_s) * Yd;
         shifted.setTime(state.getTime() + sign * kMonitorStep_s);
         system->realize(shifted, SimTK::Stage::Velocity);
         events->monitored(shifted, sign > 0 ? v_plus.data() : v_minus.data());
@@ -233,9 +258,11 @@ struct SimbodyOde {
   // corr = project(y) - y (System::project onto position and velocity constraints)
   int project(double t, const double* y, double* corr) {
     try {
-      load(t, y);
-      system->project(state, constraint_tolerance);
-      const SimTK::Vector& Y = state.getY();
+      coupled.setTime(t);
+      SimTK::Vector& Yc = coupled.updY();
+      for (int i = 0; i < Yc.size(); ++i) Yc[i] = y[i];
+      system->project(coupled, constraint_tolerance);
+      const SimTK::Vector& Y = coupled.getY();
       for (int i = 0; i < Y.size(); ++i) corr[i] = Y[i] - y[i];
     } catch (const std::exception& e) {
       error = e.what();
@@ -276,6 +303,8 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
   const int n = state.getNY();
 
   SimbodyOde ode;
+  ode.model = &model;
+  ode.reduced = o.reduced_couplings && model.numCouplings() > 0;
   ode.system = &system;
   ode.events = &o.events;
   ode.constraint_tolerance = o.constraint_tolerance;
@@ -296,7 +325,7 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
   settings.stop_time = o.t_final_s;
   system.realize(state, SimTK::Stage::Position);
   if (o.events.on_start) o.events.on_start(state);
-  ode.state = state;
+  ode.reset(state);
   std::vector<double> y(n);
   for (int i = 0; i < n; ++i) y[i] = state.getY()[i];
   std::vector<int> dirs(std::max(problem.num_roots, 1));
@@ -358,7 +387,7 @@ SimulationResult runCvode(const HandModel& model, SimTK::State& state, const Sim
           ++res.stats.root_events;
           res.root_times_s.push_back(t);
           if (o.events.on_root) o.events.on_root(state, dirs.data());
-          ode.state = state;  // the scratch state carries the latched modes
+          ode.reset(state);  // the scratch states carry the latched modes and couplers
           for (int i = 0; i < n; ++i) y[i] = state.getY()[i];
           solver->reinit(t, y.data());
         } else {

@@ -33,6 +33,11 @@ struct SimulationOptions {
   double max_step_s = 0;               ///< 0: no limit
   double min_step_s = 1e-14;           ///< step-size collapse below this -> failed
   long max_steps = 20000000;           ///< internal steps before giving up
+  /// CVODE: the model's linear couplings through reduced-coordinate
+  /// accelerations (model/reduced_dynamics.h, equal to Simbody's coupler
+  /// solution, ~3.5x cheaper for the BarrettHand); false: Simbody's
+  /// CoordinateCoupler multipliers. The Simbody integrators always use the latter.
+  bool reduced_couplings = true;
   /// Switching functions for CVODE root finding (e.g. ContactModel::eventFunctions()).
   /// Ignored by the Simbody integrators.
   EventFunctions events;

@@ -195,6 +195,13 @@ const SimTK::Constraint::CoordinateCoupler& HandModel::coupler(int joint) const 
   return couplers_[it->second];
 }
 
+int HandModel::couplerJoint(int k) const {
+  for (const auto& [joint, index] : coupler_of_joint_)
+    if (index == k) return joint;
+  throw ModelError(desc_.source + ": no coupler " + std::to_string(k) + " (the model has " +
+                   std::to_string(couplers_.size()) + ")");
+}
+
 const LinkInfo& HandModel::link(const std::string& name) const {
   for (const auto& l : links_)
     if (l.name == name) return l;

@@ -85,6 +85,9 @@ class HandModel {
   /// Constraint::disable(state) (BarrettHand breakaway). Throws ModelError naming
   /// the joint if it has no coupler (not coupled, or enforce_mimic = false).
   const SimTK::Constraint::CoordinateCoupler& coupler(int joint) const;
+  /// Joint index (into joints()) kept by coupler k, 0 <= k < numCouplings().
+  /// Throws ModelError for another k.
+  int couplerJoint(int k) const;
 
   /// Joint / link by name. Throws ModelError naming the unknown name.
   int jointIndex(const std::string& name) const;
