@@ -1,5 +1,7 @@
 // One L1 GWS + eps evaluation (Qhull hull in 6-D) for sphere grasps with 3
-// (120 deg on the equator) and 4 (tetrahedral) contacts, 8-sided pyramids.
+// (120 deg on the equator), 4 (tetrahedral) and 10 (Fibonacci sphere) contacts,
+// 8-sided pyramids: the full hull with volume (BM_EvaluateGrasp) and the
+// epsilon-only expanding polytope (BM_EvaluateGraspEpsilon, issue 16).
 #include "contact/grasp_wrench_space.h"
 
 #include <benchmark/benchmark.h>
@@ -21,9 +23,17 @@ std::vector<handsim::GraspContact> sphereGrasp(int num_contacts, bool perturbed)
     for (int i = 0; i < 3; ++i) {
       dirs.emplace_back(std::cos(2.0 * M_PI * i / 3.0), std::sin(2.0 * M_PI * i / 3.0), 0.0);
     }
-  } else {
+  } else if (num_contacts == 4) {
     dirs = {Eigen::Vector3d(1, 1, 1), Eigen::Vector3d(1, -1, -1), Eigen::Vector3d(-1, 1, -1),
             Eigen::Vector3d(-1, -1, 1)};
+  } else {
+    // Fibonacci sphere: z uniform in (-1, 1), golden-angle longitude steps
+    for (int i = 0; i < num_contacts; ++i) {
+      const double z = 1.0 - 2.0 * (i + 0.5) / num_contacts;
+      const double r = std::sqrt(1.0 - z * z);
+      const double phi = 2.399963229728653 * i;
+      dirs.emplace_back(r * std::cos(phi), r * std::sin(phi), z);
+    }
   }
   std::vector<handsim::GraspContact> g;
   for (size_t i = 0; i < dirs.size(); ++i) {
@@ -55,6 +65,27 @@ BENCHMARK(BM_EvaluateGrasp)
     ->Args({4, 0})
     ->Args({3, 1})
     ->Args({4, 1})
+    ->Args({10, 1})
+    ->Unit(benchmark::kMicrosecond);
+
+// Epsilon, force closure and worst direction only (volume = NaN): the partial hull.
+void BM_EvaluateGraspEpsilon(benchmark::State& state) {
+  const std::vector<handsim::GraspContact> g =
+      sphereGrasp(static_cast<int>(state.range(0)), state.range(1) != 0);
+  const handsim::GwsMeasures epsilon_only{false};
+  for (auto _ : state) {
+    const handsim::GwsResult q =
+        handsim::evaluateGrasp(g, Eigen::Vector3d::Zero(), kRadius_m, 8, epsilon_only);
+    benchmark::DoNotOptimize(q.epsilon);
+  }
+}
+BENCHMARK(BM_EvaluateGraspEpsilon)
+    ->ArgNames({"contacts", "perturbed"})
+    ->Args({3, 0})
+    ->Args({4, 0})
+    ->Args({3, 1})
+    ->Args({4, 1})
+    ->Args({10, 1})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace

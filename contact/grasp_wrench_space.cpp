@@ -9,7 +9,9 @@
 #include <libqhullcpp/QhullVertex.h>
 #include <libqhullcpp/QhullVertexSet.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -157,27 +159,359 @@ Polytope3 slice(const GraspWrenchSpace& gws, int free_start, const Eigen::Vector
   return out;
 }
 
-}  // namespace
+// ---------------------------------------------------------------------------
+// Epsilon without the full hull: expanding polytope (EPA), clean-room, after
+// the principle of Zheng & Qian's grasp-quality algorithms.
+//
+// Why it is exact. Keep a subset S of the wrenches W and the facets of
+// hull(S) (a_k unit outward, margin m_k = -b_k). hull(S) is inside hull(W), so
+// if every m_k > 0 the ball of radius L = min_k m_k about the origin is inside
+// hull(W): eps >= L. For any unit a, hull(W) lies in {x : a.x <= h_W(a)},
+// h_W(a) = max_i a.w_i (the support function), so eps <= h_W(a). For the nearest
+// facet (m, a): if h_W(a) <= m + tol then m <= eps <= m + tol, and with tol = 0
+// the plane a.x = m supports W and holds a facet of hull(S) (6 affinely
+// independent points of W), i.e. it IS the nearest facet plane of hull(W).
+// Otherwise argmax_i a.w_i lies beyond that facet and is added (beneath-beyond:
+// the facets it sees are replaced by the cone from it over their horizon), so
+// the loop ends after at most |W| - 7 additions. The facet set is certified at
+// the end: every facet plane must support S (so each facet simplex lies in the
+// boundary of hull(S)) and the facets must form a closed complex (every ridge
+// shared by exactly two facets), which a beneath-beyond construction from a
+// simplex makes cover that boundary exactly once. Any failure (degenerate
+// facet, inconsistent ridge walk, certificate violated, origin not strictly
+// inside) falls back to the full Qhull hull, so results never get worse.
+// ---------------------------------------------------------------------------
 
-GraspWrenchSpace computeGwsFromWrenches(const Wrench6Set& wrenches) {
+constexpr int kDim = 6;
+// A support point counts as beyond the nearest facet if it exceeds m by more
+// than this (times the wrench scale max(1, max_i |w_i|)).
+constexpr double kEpaSupportTolerance = 1e-13;
+// A facet counts as seen from the added point when the point is beyond or on its
+// plane within this (times the scale): a point on a facet's plane (e.g. a fourth
+// edge wrench of one contact: a contact's edge wrenches lie on an ellipse in a
+// 2-plane) would otherwise make a flat, degenerate cone facet.
+constexpr double kEpaCoplanarTolerance = 1e-13;
+// Certificate: every point of S must satisfy a_k . s + b_k <= this (times the scale).
+constexpr double kEpaCertificateTolerance = 1e-11;
+// A facet simplex is degenerate if a QR pivot of its edge vectors is below this (times the scale).
+constexpr double kEpaDegenerateTolerance = 1e-10;
+
+/// One facet of the expanding polytope: a 5-simplex of wrench ids. adj[j] is the
+/// facet sharing the ridge opposite v[j]; a . x + b <= 0 inside, |a| = 1.
+struct EpaFacet {
+  std::array<int, kDim> v{};
+  std::array<int, kDim> adj{};
+  Wrench6 a = Wrench6::Zero();
+  double b = 0.0;
+  bool alive = true;
+  int marked_by = -1;    // last added point that classified this facet
+  bool seen = false;     // that point is beyond (or on) the plane
+  std::array<int, kDim> cone{};  // once seen: cone facet built on the ridge opposite v[j]
+};
+
+/// A queued facet: margin m = -b and id; the heap is ordered nearest first
+/// (lowest id on ties, for determinism).
+using MarginEntry = std::pair<double, int>;
+
+/// The expanding polytope hull(S) for S a subset of the columns of W. The
+/// containers are reused between calls on one thread (capacity only; every
+/// call starts empty), which avoids allocator churn on hot grasp loops.
+struct EpaPolytope {
+  const Wrench6Set& W;
+  double scale = 1.0;             // max(1, max_i |w_i|), makes tolerances relative
+  Wrench6 interior;               // a point strictly inside hull(S): orients the normals
+  std::vector<EpaFacet>& facets;  // dead facets are kept (ids stay valid)
+  std::vector<char>& in_s;        // in_s[i]: w_i is a vertex of S
+  std::vector<int>& s_ids;        // S in insertion order
+  std::vector<MarginEntry>& by_margin;  // min-heap (std::greater) over facets; dead ones skipped
+};
+
+/// Appends a facet and queues it by margin; returns its id.
+int pushFacet(EpaPolytope& P, const EpaFacet& f) {
+  const int id = static_cast<int>(P.facets.size());
+  P.facets.push_back(f);
+  P.by_margin.emplace_back(-f.b, id);
+  std::push_heap(P.by_margin.begin(), P.by_margin.end(), std::greater<>());
+  return id;
+}
+
+/// Plane through the 6 wrenches f.v, outward (interior point on the negative side).
+/// Normal: the last Householder vector of the 6x5 edge matrix (orthogonal to all edges).
+bool setFacetPlane(const EpaPolytope& P, EpaFacet& f) {
+  Eigen::Matrix<double, kDim, kDim - 1> edges;
+  for (int j = 1; j < kDim; ++j) edges.col(j - 1) = P.W.col(f.v[j]) - P.W.col(f.v[0]);
+  const Eigen::HouseholderQR<Eigen::Matrix<double, kDim, kDim - 1>> qr(edges);
+  if (qr.matrixQR().diagonal().cwiseAbs().minCoeff() <= kEpaDegenerateTolerance * P.scale) {
+    return false;
+  }
+  f.a = qr.householderQ() * Wrench6::Unit(kDim - 1);
+  f.a.normalize();
+  // b = -a . (vertex centroid): the plane through the simplex, symmetric in its vertices
+  Wrench6 centroid = Wrench6::Zero();
+  for (int id : f.v) centroid += P.W.col(id);
+  f.b = -f.a.dot(centroid / kDim);
+  if (f.a.dot(P.interior) + f.b > 0.0) {
+    f.a = -f.a;
+    f.b = -f.b;
+  }
+  return true;
+}
+
+/// Greedy well-conditioned initial simplex (Gram-Schmidt): the wrench farthest
+/// from the centroid, then six times the one farthest from the affine span so far.
+bool initialSimplex(EpaPolytope& P) {
+  const Wrench6 centroid = P.W.rowwise().mean();
+  Eigen::Index first = 0;
+  (P.W.colwise() - centroid).colwise().squaredNorm().maxCoeff(&first);
+  std::array<int, kDim + 1> ids{};
+  ids[0] = static_cast<int>(first);
+  Eigen::Matrix<double, kDim, kDim> basis;  // orthonormal directions of the span
+  Eigen::MatrixXd residual = P.W.colwise() - P.W.col(first);
+  for (int k = 1; k <= kDim; ++k) {
+    Eigen::Index best = 0;
+    const double r2 = residual.colwise().squaredNorm().maxCoeff(&best);
+    if (std::sqrt(r2) <= kEpaDegenerateTolerance * P.scale) return false;
+    ids[k] = static_cast<int>(best);
+    basis.col(k - 1) = residual.col(best) / std::sqrt(r2);
+    // remove the new direction from every residual: r <- r - u (u . r)
+    residual -= basis.col(k - 1) * (basis.col(k - 1).transpose() * residual);
+  }
+  P.interior = Wrench6::Zero();
+  for (int id : ids) P.interior += P.W.col(id) / (kDim + 1.0);
+  // facet j omits simplex vertex j; its ridge opposite vertex ids[i] is shared with facet i
+  for (int j = 0; j <= kDim; ++j) {
+    EpaFacet f;
+    int slot = 0;
+    for (int i = 0; i <= kDim; ++i) {
+      if (i == j) continue;
+      f.v[slot] = ids[i];
+      f.adj[slot++] = i;
+    }
+    if (!setFacetPlane(P, f)) return false;
+    pushFacet(P, f);
+  }
+  for (int id : ids) {
+    P.in_s[id] = 1;
+    P.s_ids.push_back(id);
+  }
+  return true;
+}
+
+/// Slot of vertex id in facet f (kDim if absent).
+int slotOf(const EpaFacet& f, int id) {
+  return static_cast<int>(std::find(f.v.begin(), f.v.end(), id) - f.v.begin());
+}
+
+/// Neighbour of cone facet `nid` (built on the horizon ridge of visible facet
+/// `fid` opposite vertex slot j) across its ridge opposite slot k != j: that
+/// ridge is p + F3, F3 = f.v minus {v_j, v_k}. Rotate about F3 through the
+/// visible facets (cross the ridge opposite b, which holds a) until the next
+/// facet is hidden; the cone facet there is the neighbour. -1 if the complex is
+/// inconsistent (numerical trouble).
+int coneNeighbour(const EpaPolytope& P, int p, int fid, int j, int k) {
+  int cur = fid;
+  int a = P.facets[fid].v[j];
+  int b = P.facets[fid].v[k];
+  for (size_t steps = 0; steps < P.facets.size(); ++steps) {
+    const int sb = slotOf(P.facets[cur], b);
+    if (sb == kDim) return -1;
+    const int h = P.facets[cur].adj[sb];
+    const EpaFacet& fh = P.facets[h];
+    if (fh.marked_by == p && !fh.seen) return P.facets[cur].cone[sb];
+    const int back = static_cast<int>(std::find(fh.adj.begin(), fh.adj.end(), cur) - fh.adj.begin());
+    if (back == kDim) return -1;
+    b = a;
+    a = fh.v[back];
+    cur = h;
+  }
+  return -1;
+}
+
+/// Plane of the cone facet over the horizon ridge between visible f and hidden
+/// g through the new point w. Both normals are orthogonal to the ridge, so the
+/// new one is a_f, a_g combined to be orthogonal to w - r (r on the ridge):
+///   a = d_f a_g - d_g a_f,  d_x = a_x . w + b_x,
+/// then b from the vertex centroid and the side from the interior point. A
+/// near-zero a (w nearly on the ridge's 4-flat) falls back to setFacetPlane.
+bool setConePlane(const EpaPolytope& P, const EpaFacet& f, const EpaFacet& g, const Wrench6& w,
+                  EpaFacet& nf) {
+  const double d_f = f.a.dot(w) + f.b;
+  const double d_g = g.a.dot(w) + g.b;
+  const Wrench6 a = d_f * g.a - d_g * f.a;
+  const double norm = a.norm();
+  if (norm <= kEpaDegenerateTolerance * (std::abs(d_f) + std::abs(d_g))) return setFacetPlane(P, nf);
+  nf.a = a / norm;
+  Wrench6 centroid = Wrench6::Zero();
+  for (int id : nf.v) centroid += P.W.col(id);
+  nf.b = -nf.a.dot(centroid / kDim);
+  if (nf.a.dot(P.interior) + nf.b > 0.0) {
+    nf.a = -nf.a;
+    nf.b = -nf.b;
+  }
+  return true;
+}
+
+/// Beneath-beyond step: removes the facets that see wrench `p` (connected to
+/// `seen_by_p`, a . w_p + b > -kEpaCoplanarTolerance) and cones p over their horizon.
+bool addPoint(EpaPolytope& P, int p, int seen_by_p) {
+  const Wrench6 w = P.W.col(p);
+  const double coplanar = kEpaCoplanarTolerance * P.scale;
+  std::vector<int> visible = {seen_by_p};
+  P.facets[seen_by_p].marked_by = p;
+  P.facets[seen_by_p].seen = true;
+  std::vector<std::pair<int, int>> horizon;  // (visible facet, slot towards a hidden one)
+  for (size_t i = 0; i < visible.size(); ++i) {
+    for (int j = 0; j < kDim; ++j) {
+      EpaFacet& g = P.facets[P.facets[visible[i]].adj[j]];
+      if (g.marked_by != p) {
+        g.marked_by = p;
+        g.seen = g.a.dot(w) + g.b > -coplanar;
+        if (g.seen) visible.push_back(P.facets[visible[i]].adj[j]);
+      }
+      if (!g.seen) horizon.emplace_back(visible[i], j);
+    }
+  }
+  // cone over each horizon ridge: replace the visible facet's vertex opposite it by p
+  std::vector<int> cones;
+  for (const auto& [fid, j] : horizon) {
+    EpaFacet nf;
+    nf.v = P.facets[fid].v;
+    nf.v[j] = p;
+    const int g = P.facets[fid].adj[j];
+    nf.adj[j] = g;
+    if (!setConePlane(P, P.facets[fid], P.facets[g], w, nf)) return false;
+    const int nid = pushFacet(P, nf);
+    for (int& back : P.facets[g].adj) back = back == fid ? nid : back;
+    P.facets[fid].cone[j] = nid;
+    cones.push_back(nid);
+  }
+  // link the cone facets to each other across their ridges through p
+  for (size_t c = 0; c < horizon.size(); ++c) {
+    const auto [fid, j] = horizon[c];
+    for (int k = 0; k < kDim; ++k) {
+      if (k == j) continue;
+      const int neighbour = coneNeighbour(P, p, fid, j, k);
+      if (neighbour < 0) return false;
+      P.facets[cones[c]].adj[k] = neighbour;
+    }
+  }
+  for (int fid : visible) P.facets[fid].alive = false;
+  P.in_s[p] = 1;
+  P.s_ids.push_back(p);
+  return true;
+}
+
+/// Certificate (see the block comment): closed (adjacency alive and mutual),
+/// each facet plane through its own vertices and supporting S, all within
+/// kEpaCertificateTolerance: A S + b <= tol as one matrix product.
+bool certify(const EpaPolytope& P) {
+  const double tol = kEpaCertificateTolerance * P.scale;
+  std::vector<int> alive;
+  for (size_t fid = 0; fid < P.facets.size(); ++fid) {
+    const EpaFacet& f = P.facets[fid];
+    if (!f.alive) continue;
+    alive.push_back(static_cast<int>(fid));
+    for (int g : f.adj) {
+      const std::array<int, kDim>& back = P.facets[g].adj;
+      if (!P.facets[g].alive || std::find(back.begin(), back.end(), static_cast<int>(fid)) == back.end()) {
+        return false;
+      }
+    }
+    for (int id : f.v) {
+      if (std::abs(f.a.dot(P.W.col(id)) + f.b) > tol) return false;
+    }
+  }
+  Eigen::Matrix<double, Eigen::Dynamic, kDim> A(alive.size(), kDim);
+  Eigen::VectorXd b(alive.size());
+  Eigen::Matrix<double, kDim, Eigen::Dynamic> S(kDim, P.s_ids.size());
+  for (size_t k = 0; k < alive.size(); ++k) {
+    A.row(k) = P.facets[alive[k]].a.transpose();
+    b(k) = P.facets[alive[k]].b;
+  }
+  for (size_t i = 0; i < P.s_ids.size(); ++i) S.col(i) = P.W.col(P.s_ids[i]);
+  const Eigen::VectorXd worst = (A * S).rowwise().maxCoeff() + b;
+  return worst.maxCoeff() <= tol;
+}
+
+/// Outcome of the expanding polytope.
+struct EpaResult {
+  bool exact = false;     // true: margin is eps of hull(W), normal its nearest facet
+  double margin = 0.0;    // m = -b of the nearest facet
+  Wrench6 normal = Wrench6::Zero();
+  int num_facets = 0;     // facets of the final hull(S)
+};
+
+/// Expanding polytope (see the block comment). exact = false means "use the
+/// full hull": degenerate input, numerical trouble, or the origin is not
+/// strictly inside hull(W) (min_facet_margin then needs every facet).
+EpaResult expandingPolytopeEpsilon(const Wrench6Set& W) {
+  thread_local std::vector<EpaFacet> facets;
+  thread_local std::vector<char> in_s;
+  thread_local std::vector<int> s_ids;
+  thread_local std::vector<MarginEntry> by_margin;
+  facets.clear();
+  s_ids.clear();
+  by_margin.clear();
+  in_s.assign(static_cast<size_t>(W.cols()), 0);
+  EpaPolytope P{W, std::max(1.0, W.colwise().norm().maxCoeff()), Wrench6::Zero(),
+                facets, in_s, s_ids, by_margin};
+  EpaResult out;
+  if (!initialSimplex(P)) return out;
+  const double tol = kEpaSupportTolerance * P.scale;
+  while (!P.by_margin.empty()) {
+    // nearest live facet, its plane recomputed from its vertices (no drift)
+    std::pop_heap(P.by_margin.begin(), P.by_margin.end(), std::greater<>());
+    const int nearest = P.by_margin.back().second;
+    P.by_margin.pop_back();
+    if (!P.facets[nearest].alive) continue;
+    EpaFacet& f = P.facets[nearest];
+    if (!setFacetPlane(P, f)) return out;
+    // support point along its normal: h_W(a) = max_i a . w_i
+    Eigen::Index support = 0;
+    const double h = (f.a.transpose() * W).maxCoeff(&support);
+    if (h <= -f.b + tol) {
+      if (-f.b <= kForceClosureTolerance || !certify(P)) return out;
+      out.num_facets = static_cast<int>(
+          std::count_if(P.facets.begin(), P.facets.end(), [](const EpaFacet& g) { return g.alive; }));
+      out.exact = true;
+      out.margin = -f.b;
+      out.normal = f.a;
+      return out;
+    }
+    if (P.in_s[support] || !addPoint(P, static_cast<int>(support), nearest)) return out;
+  }
+  return out;
+}
+
+/// Degenerate-input checks shared by both paths: sets num_wrenches and
+/// affine_rank; returns false (with degenerate_reason) unless the wrenches span 6-D.
+bool checkFullDimensional(const Wrench6Set& wrenches, GwsResult& q) {
   if (!wrenches.allFinite()) {
     throw std::invalid_argument("grasp wrench space: the wrench set contains a non-finite value");
   }
-  GraspWrenchSpace gws;
-  gws.wrenches = wrenches;
-  GwsResult& q = gws.quality;
   q.num_wrenches = static_cast<int>(wrenches.cols());
   q.affine_rank = affineRank(wrenches);
   if (wrenches.cols() < 7) {
     q.degenerate_reason = std::to_string(wrenches.cols()) +
                           " wrenches: a 6-D hull needs at least 7";
-    return gws;
+    return false;
   }
   if (q.affine_rank < 6) {
     q.degenerate_reason = "wrenches span an affine subspace of dimension " +
                           std::to_string(q.affine_rank) + " < 6";
-    return gws;
+    return false;
   }
+  return true;
+}
+
+}  // namespace
+
+GraspWrenchSpace computeGwsFromWrenches(const Wrench6Set& wrenches) {
+  GraspWrenchSpace gws;
+  GwsResult& q = gws.quality;
+  const bool full_dimensional = checkFullDimensional(wrenches, q);
+  gws.wrenches = wrenches;
+  if (!full_dimensional) return gws;
   Hull hull;
   std::string error;
   if (!runHull(wrenches, true, hull, error)) {
@@ -197,14 +531,37 @@ GraspWrenchSpace computeGwsFromWrenches(const Wrench6Set& wrenches) {
   return gws;
 }
 
+GwsResult computeGwsQuality(const Wrench6Set& wrenches, GwsMeasures measures) {
+  if (measures.volume) return computeGwsFromWrenches(wrenches).quality;
+  GwsResult q;
+  if (!checkFullDimensional(wrenches, q)) {
+    q.volume = std::numeric_limits<double>::quiet_NaN();
+    return q;
+  }
+  // eps from a partial hull (exact, see expandingPolytopeEpsilon); else the full hull
+  const EpaResult epa = expandingPolytopeEpsilon(wrenches);
+  if (!epa.exact) {
+    q = computeGwsFromWrenches(wrenches).quality;
+    q.volume = std::numeric_limits<double>::quiet_NaN();
+    return q;
+  }
+  q.force_closure = true;
+  q.epsilon = epa.margin;
+  q.min_facet_margin = epa.margin;
+  q.worst_direction = epa.normal;
+  q.num_facets = epa.num_facets;
+  q.volume = std::numeric_limits<double>::quiet_NaN();
+  return q;
+}
+
 GraspWrenchSpace computeL1Gws(const std::vector<GraspContact>& contacts,
                               const Eigen::Vector3d& p_OCog, double max_radius_m, int num_edges) {
   return computeGwsFromWrenches(graspEdgeWrenches(contacts, p_OCog, max_radius_m, num_edges));
 }
 
 GwsResult evaluateGrasp(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& p_OCog,
-                        double max_radius_m, int num_edges) {
-  return computeL1Gws(contacts, p_OCog, max_radius_m, num_edges).quality;
+                        double max_radius_m, int num_edges, GwsMeasures measures) {
+  return computeGwsQuality(graspEdgeWrenches(contacts, p_OCog, max_radius_m, num_edges), measures);
 }
 
 Wrench6Set linfGraspWrenches(const std::vector<GraspContact>& contacts,

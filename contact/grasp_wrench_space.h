@@ -27,10 +27,10 @@ struct GwsResult {
   bool force_closure = false;  ///< origin strictly inside W (margin > kForceClosureTolerance)
   double epsilon = 0.0;        ///< GraspIt! eps: min_k(-b_k) if force closure, else 0
   double min_facet_margin = 0.0;  ///< signed min_k(-b_k); 0 when degenerate
-  double volume = 0.0;         ///< GraspIt! v: 6-D hull volume; 0 when degenerate
+  double volume = 0.0;         ///< GraspIt! v: 6-D hull volume; 0 when degenerate; NaN when not requested (GwsMeasures)
   Wrench6 worst_direction = Wrench6::Zero();  ///< unit outward normal of the nearest facet
   int num_wrenches = 0;        ///< generating points given to the hull
-  int num_facets = 0;          ///< facets of the (triangulated) hull
+  int num_facets = 0;          ///< facets of the (triangulated) hull; epsilon-only fast path: of the partial hull that proved eps
   int affine_rank = 0;         ///< dimension of the wrench set's affine hull (6 = full)
   std::string degenerate_reason;  ///< non-empty when the hull is not full-dimensional or Qhull failed
 };
@@ -65,9 +65,30 @@ GraspWrenchSpace computeL1Gws(const std::vector<GraspContact>& contacts,
                               const Eigen::Vector3d& p_OCog, double max_radius_m,
                               int num_edges = kDefaultConeEdges);
 
-/// Quality only: computeL1Gws(...).quality.
+/// Which measures to compute. Force closure, epsilon, min_facet_margin and the
+/// worst direction are always computed; the volume needs the full hull.
+struct GwsMeasures {
+  bool volume = true;  ///< false: GwsResult::volume = NaN and epsilon by the fast partial hull
+};
+
+/// Quality of a wrench set (columns, dimensionless as in contact/friction_cone.h).
+/// measures.volume: exactly computeGwsFromWrenches(wrenches).quality.
+/// Otherwise eps = min_k(-b_k) over the facets of W = conv(w_i), found with an
+/// expanding polytope (a subset S of the wrenches whose hull contains the
+/// origin, grown by support points argmax_i a . w_i until the nearest facet of
+/// conv(S) supports all of W) and equal to the full-hull value up to round-off
+/// (1e-13 relative); worst_direction is that facet's unit outward normal (one
+/// of the nearest facets when several tie); volume = NaN; num_facets counts the
+/// partial hull's facets. Grasps that are not force closure, degenerate input
+/// and numerical trouble take the full hull, with today's results (except
+/// volume = NaN). Throws std::invalid_argument only if a wrench is not finite.
+GwsResult computeGwsQuality(const Wrench6Set& wrenches, GwsMeasures measures = {});
+
+/// Quality only: computeGwsQuality(graspEdgeWrenches(...), measures); with the
+/// default measures it equals computeL1Gws(...).quality. Throws as computeL1Gws.
 GwsResult evaluateGrasp(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& p_OCog,
-                        double max_radius_m, int num_edges = kDefaultConeEdges);
+                        double max_radius_m, int num_edges = kDefaultConeEdges,
+                        GwsMeasures measures = {});
 
 /// Generating points of the L-infinity GWS (Ferrari & Canny 1992: every normal
 /// force <= 1): the Minkowski sum over contacts of conv({0} U edge wrenches),

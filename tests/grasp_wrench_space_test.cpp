@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -21,6 +22,9 @@ constexpr double kInvarianceTol = 1e-9;  // same hull up to round-off (relative)
 constexpr double kRoundOffTol = 1e-10;   // Qhull plane/volume round-off on O(1) data
 constexpr double kSupportTol = 1e-9;     // "all points on one side" in the facet enumeration
 constexpr double kSphereRadius_m = 0.04;
+// Fast (partial-hull) eps vs the full Qhull hull, relative to max(1, max_i |w_i|):
+// both are the same facet plane up to round-off (issue 16).
+constexpr double kEpsilonMatchTol = 1e-12;
 
 // A point contact on a sphere (centre c, radius R) in unit direction d from
 // the centre: p = c + R d, inward normal n = -d.
@@ -377,6 +381,162 @@ TEST(GraspWrenchSpace, LinfSpaceBracketsL1Epsilon) {
   EXPECT_LE(linf.epsilon, 3.0 * l1.epsilon + kRoundOffTol);
   EXPECT_THROW(linfGraspWrenches(sphereGrasp(tetrahedron(), 0.5), Eigen::Vector3d::Zero(),
                                  kSphereRadius_m, 8, 1000),
+               std::invalid_argument);
+}
+
+// ---- epsilon without volume: the expanding-polytope fast path (issue 16) ----
+
+double wrenchScale(const Wrench6Set& W) { return std::max(1.0, W.colwise().norm().maxCoeff()); }
+
+// The epsilon-only result must equal the full hull's: same force closure, eps to
+// kEpsilonMatchTol, and a worst direction along which the support function is
+// eps (the full hull's nearest facet, or one equally near). Without force
+// closure (full-hull fallback) every field but the volume is identical.
+// Returns true if the partial hull was smaller than the full one (fast path taken).
+bool expectFastMatchesFull(const Wrench6Set& W, const std::string& what) {
+  const GwsResult full = computeGwsFromWrenches(W).quality;
+  const GwsResult fast = computeGwsQuality(W, GwsMeasures{false});
+  const double tol = kEpsilonMatchTol * wrenchScale(W);
+  EXPECT_TRUE(std::isnan(fast.volume)) << what;
+  EXPECT_EQ(fast.force_closure, full.force_closure) << what;
+  EXPECT_EQ(fast.affine_rank, full.affine_rank) << what;
+  EXPECT_EQ(fast.num_wrenches, full.num_wrenches) << what;
+  EXPECT_EQ(fast.degenerate_reason, full.degenerate_reason) << what;
+  EXPECT_NEAR(fast.epsilon, full.epsilon, tol) << what;
+  EXPECT_NEAR(fast.min_facet_margin, full.min_facet_margin, tol) << what;
+  if (full.force_closure) {
+    EXPECT_NEAR(fast.worst_direction.norm(), 1.0, kRoundOffTol) << what;
+    EXPECT_NEAR(support(W, fast.worst_direction), full.epsilon, tol) << what;
+  } else {
+    EXPECT_EQ(fast.min_facet_margin, full.min_facet_margin) << what;
+    EXPECT_EQ(fast.worst_direction, full.worst_direction) << what;
+  }
+  // deterministic: the same bits on a second run
+  const GwsResult again = computeGwsQuality(W, GwsMeasures{false});
+  EXPECT_EQ(again.epsilon, fast.epsilon) << what;
+  EXPECT_EQ(again.worst_direction, fast.worst_direction) << what;
+  return full.force_closure && fast.num_facets < full.num_facets;
+}
+
+// A random grasp: 3..12 contacts with mu in [0.2, 1] on a sphere (radius 4 cm,
+// optionally only on one cap, which is rarely force closure) or on the faces
+// of a box, inward normals, the COG at the centre.
+struct RandomGrasp {
+  std::vector<GraspContact> contacts;
+  Eigen::Vector3d p_OCog;
+  double max_radius_m;
+  int num_edges;
+};
+
+RandomGrasp randomGrasp(std::mt19937& rng) {
+  std::uniform_int_distribution<int> count(3, 12), face(0, 5), edges(0, 2);
+  std::uniform_real_distribution<double> mu(0.2, 1.0), u11(-1.0, 1.0), u01(0.0, 1.0);
+  std::normal_distribution<double> n01(0.0, 1.0);
+  RandomGrasp g;
+  g.p_OCog = Eigen::Vector3d(0.01 * u11(rng), 0.01 * u11(rng), 0.01 * u11(rng));
+  g.num_edges = 4 + 2 * edges(rng);
+  const int n = count(rng);
+  const bool on_box = u01(rng) < 0.5;
+  const bool one_cap = u01(rng) < 0.25;
+  const Eigen::Vector3d half_m(0.03, 0.02, 0.05);
+  g.max_radius_m = on_box ? half_m.norm() : kSphereRadius_m;
+  for (int i = 0; i < n; ++i) {
+    GraspContact k;
+    if (on_box) {
+      // point on face f (axis f % 3, side +-), normal pointing into the box
+      const int f = face(rng);
+      Eigen::Vector3d x(u11(rng), u11(rng), u11(rng));
+      x(f % 3) = f < 3 ? 1.0 : -1.0;
+      k.p_O = g.p_OCog + half_m.cwiseProduct(x);
+      k.n_O = -Eigen::Vector3d::Unit(f % 3) * x(f % 3);
+    } else {
+      Eigen::Vector3d d(n01(rng), n01(rng), n01(rng));
+      if (one_cap) d.z() = -std::abs(d.z()) - 0.5;
+      k = sphereContact(g.p_OCog, d, 0.0);
+    }
+    k.mu = mu(rng);
+    g.contacts.push_back(k);
+  }
+  return g;
+}
+
+TEST(GraspWrenchSpace, EpsilonOnlyMatchesTheFullHullOnRandomGrasps) {
+  std::mt19937 rng(16);
+  int force_closure = 0, not_force_closure = 0, fast_path = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const RandomGrasp g = randomGrasp(rng);
+    const Wrench6Set W = graspEdgeWrenches(g.contacts, g.p_OCog, g.max_radius_m, g.num_edges);
+    const bool fast = expectFastMatchesFull(W, "trial " + std::to_string(trial));
+    const bool fc = computeGwsQuality(W, GwsMeasures{false}).force_closure;
+    force_closure += fc ? 1 : 0;
+    not_force_closure += fc ? 0 : 1;
+    fast_path += fast ? 1 : 0;
+    // evaluateGrasp passes the option through unchanged
+    EXPECT_EQ(evaluateGrasp(g.contacts, g.p_OCog, g.max_radius_m, g.num_edges, {false}).epsilon,
+              computeGwsQuality(W, GwsMeasures{false}).epsilon);
+  }
+  // both kinds are exercised, and force-closure grasps do take the partial hull
+  EXPECT_GE(force_closure, 60);
+  EXPECT_GE(not_force_closure, 20);
+  EXPECT_GE(fast_path, force_closure * 9 / 10);
+}
+
+TEST(GraspWrenchSpace, EpsilonOnlyMatchesTheFullHullOnSymmetricGrasps) {
+  // coplanar, tied facets: the degenerate-prone inputs of the suites above
+  std::vector<std::pair<std::string, Wrench6Set>> inputs;
+  Wrench6Set cross(6, 12);
+  cross << Eigen::Matrix<double, 6, 6>::Identity(), -Eigen::Matrix<double, 6, 6>::Identity();
+  inputs.emplace_back("cross polytope", cross);
+  Wrench6Set cube(6, 64);
+  for (int v = 0; v < 64; ++v) {
+    for (int k = 0; k < 6; ++k) cube(k, v) = (v >> k & 1) ? 1.0 : -1.0;
+  }
+  inputs.emplace_back("hypercube", cube);
+  const Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int m : {4, 5, 8}) {
+    for (double mu : {0.05, 0.3, 0.5, 1.6}) {
+      const std::string tag = " m=" + std::to_string(m) + " mu=" + std::to_string(mu);
+      inputs.emplace_back("equator120" + tag,
+                          graspEdgeWrenches(sphereGrasp(equator120(), mu), c, kSphereRadius_m, m));
+      inputs.emplace_back("tetrahedron" + tag,
+                          graspEdgeWrenches(sphereGrasp(tetrahedron(), mu), c, kSphereRadius_m, m));
+    }
+  }
+  std::vector<GraspContact> duplicated = sphereGrasp(equator120(), 0.5);
+  duplicated.push_back(duplicated[1]);
+  inputs.emplace_back("duplicated contact", graspEdgeWrenches(duplicated, c, kSphereRadius_m));
+  inputs.emplace_back("antipodal pair",
+                      graspEdgeWrenches(sphereGrasp({Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0)}, 0.8),
+                                        c, kSphereRadius_m));
+  inputs.emplace_back("frictionless", graspEdgeWrenches(sphereGrasp(tetrahedron(), 0.0), c, kSphereRadius_m));
+  for (const auto& [what, W] : inputs) expectFastMatchesFull(W, what);
+  EXPECT_NEAR(computeGwsQuality(cross, GwsMeasures{false}).epsilon, 1.0 / std::sqrt(6.0), kRoundOffTol);
+  EXPECT_NEAR(computeGwsQuality(cube, GwsMeasures{false}).epsilon, 1.0, kRoundOffTol);
+}
+
+TEST(GraspWrenchSpace, VolumeIsNaNOnlyWhenNotRequested) {
+  const std::vector<GraspContact> g = sphereGrasp(tetrahedron(), 0.3);
+  const Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  const GraspWrenchSpace gws = computeL1Gws(g, c, kSphereRadius_m);
+  const GwsResult with_volume = evaluateGrasp(g, c, kSphereRadius_m, kDefaultConeEdges, GwsMeasures{true});
+  const GwsResult by_default = evaluateGrasp(g, c, kSphereRadius_m);
+  const GwsResult without = evaluateGrasp(g, c, kSphereRadius_m, kDefaultConeEdges, GwsMeasures{false});
+  ASSERT_TRUE(gws.quality.force_closure);
+  ASSERT_GT(gws.quality.volume, 0.0);
+  // the volume path is the full hull, bit for bit
+  for (const GwsResult& q : {with_volume, by_default}) {
+    EXPECT_EQ(q.volume, gws.quality.volume);
+    EXPECT_EQ(q.epsilon, gws.quality.epsilon);
+    EXPECT_EQ(q.num_facets, gws.quality.num_facets);
+    EXPECT_EQ(q.worst_direction, gws.quality.worst_direction);
+  }
+  EXPECT_TRUE(std::isnan(without.volume));
+  EXPECT_TRUE(without.force_closure);
+  EXPECT_NEAR(without.epsilon, gws.quality.epsilon, kEpsilonMatchTol);
+  // degenerate and not-force-closure grasps: NaN too (volume was not asked for)
+  EXPECT_TRUE(std::isnan(evaluateGrasp(sphereGrasp(equator120(), 0.0), c, kSphereRadius_m,
+                                       kDefaultConeEdges, {false}).volume));
+  EXPECT_THROW(computeGwsQuality(Wrench6Set::Constant(6, 10, NAN), GwsMeasures{false}),
                std::invalid_argument);
 }
 
