@@ -151,7 +151,7 @@ def hand_scale(d, micro_rows, macro):
         out.append(f"| coupled / uncoupled Barrett derivative <= 1.2 | {c:.1f} / {u:.1f} us = {c / u:.2f} | "
                    f"{'met' if c / u <= 1.2 else 'not met'} |")
     for n, bound, label in ((4, 500, "4"), (10, 2000, "10")):
-        t = micro_us(micro_rows, f"BM_EvaluateGraspEpsilon/contacts:{n}")
+        t = micro_us(micro_rows, f"BM_EvaluateGraspEpsilon/contacts:{n}/perturbed:1")
         if t == t:
             out.append(f"| epsilon, {label} contacts <= {bound / 1000:g} ms | {t / 1e3:.3f} ms | {'met' if t <= bound else 'not met'} |")
     pc, pc1 = best_wall.get("barrett_paper_contact"), best_wall.get("barrett_paper_contact_1ms")

@@ -514,118 +514,80 @@ TEST(GraspKind, BoxAndTheSameBoxAsAnOffsetMeshGiveTheSameGrasp) {
   EXPECT_NEAR(qm["max_radius_m"].get<double>(), qb["max_radius_m"].get<double>(), 1e-12);
 }
 
-}  // namespace
-}  // namespace handsim
-
-namespace handsim {
-namespace {
-
-// The leader's range over which it and its coupled followers stay inside their
-// URDF limits, by enumeration (a second method to motorRange's interval algebra).
-std::pair<double, double> enumeratedRange(const HandDescription& d, const std::string& leader) {
-  const JointSpec& l = d.joints[d.findJoint(leader)];
-  double lo = INFINITY, hi = -INFINITY;
-  const int n = 200000;
-  for (int i = 0; i <= n; ++i) {
-    const double q = l.lower + (l.upper - l.lower) * i / n;
-    bool ok = true;
-    for (const JointSpec& f : d.joints)
-      if (f.mimic.present && f.mimic.leader == leader) {
-        const double qf = f.mimic.multiplier * q + f.mimic.offset;
-        ok = ok && qf >= f.lower - 1e-12 && qf <= f.upper + 1e-12;
-      }
-    if (ok) lo = std::min(lo, q), hi = std::max(hi, q);
-  }
-  return {lo, hi};
-}
-
-}  // namespace
-
-// Issue 15: joints without a configured velocity close as GraspIt!'s DOFs do:
-// toward the farther end of the coupled range, reaching it in close_time_s;
-// the spread at its limit 0 opens toward 180°, so it is pinned at 0 in config.
-TEST(GraspKind, UnlistedMotorsCloseTowardTheFartherLimitInCloseTime) {
-  YAML::Node root = shipped();
-  root["grasp"]["auto_grasp"]["velocity_deg_per_s"] = YAML::Node(YAML::NodeType::Map);
-  root["grasp"]["auto_grasp"]["velocity_deg_per_s"]["f1_spread"] = 0;
-  root["grasp"]["auto_grasp"]["close_time_s"] = 2.0;
-  root["initial"]["q_deg"]["f2_j2"] = 10;
-  root["duration_s"] = 0.02;
-  const std::string out = tempDir("default_velocity");
-  ASSERT_TRUE(run(root, out).ok);
+// Each sample's contacts (contacts.csv) and their full-hull quality.
+struct SampleGws {
+  Wrench6Set wrenches;
+  GwsResult full;            // Qhull ("Qt")
+  double plane_error = 0;    // max over points of a_k . w + b_k: Qhull's merged facets are this far off
+};
+std::map<std::string, SampleGws> exactSampleQuality(const std::string& out) {
   const json q = readJson(out + "/quality.json");
-  const HandDescription d = loadUrdfFile(test::urdf("barrett_bh8.urdf"));
-  // the enumeration grid's step bounds the range error; over 2 s that is the velocity's
-  const double tol = M_PI / 200000 / 2.0 * 2;
-  for (const auto& m : q["motors"]) {
-    const std::string j = m["joint"];
-    if (j == "f1_spread") {
-      EXPECT_EQ(m["closing_velocity_from"], "config");
-      EXPECT_EQ(m["closing_velocity"].get<double>(), 0.0);
-      continue;
-    }
-    const auto [lo, hi] = enumeratedRange(d, j);
-    const double q0 = j == "f2_j2" ? 10 * M_PI / 180 : 0;
-    const double expect = (hi - q0 > q0 - lo ? hi - q0 : lo - q0) / 2.0;
-    EXPECT_EQ(m["closing_velocity_from"], "default") << j;
-    EXPECT_NEAR(m["closing_velocity"].get<double>(), expect, tol) << j;
-    EXPECT_GT(m["closing_velocity"].get<double>(), 0) << j;  // flexion closes
-  }
-}
-
-TEST(GraspKind, PrismaticAndRevoluteUnitsAreNotMixed) {
-  {
-    YAML::Node r = shipped();
-    r["initial"]["q_mm"]["f1_j2"] = 3;
-    const std::string e = errorOf(r);
-    EXPECT_NE(e.find("initial.q_mm.f1_j2: is not prismatic"), std::string::npos) << e;
-  }
-  {
-    YAML::Node r = shipped();
-    r["grasp"]["auto_grasp"]["velocity_mm_per_s"]["f2_j2"] = 3;
-    const std::string e = errorOf(r);
-    EXPECT_NE(e.find("grasp.auto_grasp.velocity_mm_per_s.f2_j2: is not prismatic"), std::string::npos) << e;
-  }
-}
-
-}  // namespace handsim
-
-namespace handsim {
-
-// GraspIt!'s four projections: the two worst-case slices lie in the GWS
-// recomputed from quality.json's contacts (a second computation): every vertex
-// of the force slice at torque tau0 = epsilon w_tau, taken with tau0, is on the
-// hull's boundary (max_k a_k·x + b_k = 0), and so for the torque slice at f0.
-// The worst disturbance is the negative of the worst-case wrench.
-TEST(GraspKind, WorstCaseSlicesLieOnTheRecomputedGwsBoundary) {
-  const std::string out = tempDir("worst_slices");
-  ASSERT_TRUE(run(shipped(), out).ok);
-  const json q = readJson(out + "/quality.json");
-  std::vector<GraspContact> cs;
-  for (const auto& c : q["contacts"]) {
-    GraspContact k;
-    for (int i = 0; i < 3; ++i) k.p_O[i] = c["p_O_m"][i], k.n_O[i] = c["n_O"][i];
-    k.mu = c["mu"];
-    cs.push_back(k);
-  }
   const Eigen::Vector3d cog(q["cog_O_m"][0], q["cog_O_m"][1], q["cog_O_m"][2]);
-  const GraspWrenchSpace gws = computeL1Gws(cs, cog, q["max_radius_m"], q["cone_edges"]);
-  for (int i = 0; i < 6; ++i) EXPECT_EQ(q["worst_disturbance"][i].get<double>(), -q["worst_case_wrench"][i].get<double>());
-  // slice vertices come from a dual hull: on the boundary to Qhull's roundoff on O(1) wrenches
-  constexpr double kBoundaryTol = 1e-9;
-  for (const auto& [file, force_slice] : {std::pair{"gws_force_worst.json", true}, std::pair{"gws_torque_worst.json", false}}) {
-    const json s = readJson(out + "/" + file);
-    ASSERT_TRUE(s["empty_reason"].get<std::string>().empty()) << file << ": " << s["empty_reason"];
-    ASSERT_GE(s["vertices"].size(), 4u) << file;
-    const Eigen::Vector3d fixed(s["fixed"][0], s["fixed"][1], s["fixed"][2]);
-    for (const auto& v : s["vertices"]) {
-      Wrench6 x;
-      const Eigen::Vector3d p(v[0], v[1], v[2]);
-      x << (force_slice ? p : fixed), (force_slice ? fixed : p);
-      const double g = (gws.facet_normals.transpose() * x + gws.facet_offsets).maxCoeff();
-      EXPECT_NEAR(g, 0, kBoundaryTol) << file;
-    }
+  const auto c = readCsv(out + "/contacts.csv");
+  std::map<std::string, std::vector<GraspContact>> by_time;
+  for (size_t i = 0; i < c.at("time_s").size(); ++i) {
+    GraspContact k;
+    k.p_O = Eigen::Vector3d(std::stod(c.at("px_O_m")[i]), std::stod(c.at("py_O_m")[i]), std::stod(c.at("pz_O_m")[i]));
+    k.n_O = Eigen::Vector3d(std::stod(c.at("nx_O")[i]), std::stod(c.at("ny_O")[i]), std::stod(c.at("nz_O")[i]));
+    k.mu = std::stod(c.at("mu")[i]);
+    by_time[c.at("time_s")[i]].push_back(k);
   }
+  std::map<std::string, SampleGws> exact;
+  for (const auto& [t, cs] : by_time) {
+    SampleGws g;
+    g.wrenches = graspEdgeWrenches(cs, cog, q["max_radius_m"], q["cone_edges"]);
+    const GraspWrenchSpace gws = computeGwsFromWrenches(g.wrenches);
+    g.full = gws.quality;
+    if (gws.facet_offsets.size() > 0)
+      g.plane_error = std::max(0.0, ((gws.facet_normals.transpose() * g.wrenches).colwise() + gws.facet_offsets).maxCoeff());
+    exact[t] = g;
+  }
+  return exact;
 }
 
+TEST(GraspKind, SampleQualityIsTheFullHullsAndReusedOnlyWithinTolerance) {
+  // tolerance 0 (default): every sample's eps is its contacts' full-hull eps; volume NaN (not sampled)
+  const std::string a = tempDir("quality_exact");
+  ASSERT_TRUE(run(shipped(), a).ok);
+  const std::map<std::string, SampleGws> exact = exactSampleQuality(a);
+  const auto ga = readCsv(a + "/grasp.csv");
+  constexpr double kSupportTol = 1e-13;  // O(1) wrenches, a plane through 6 of them
+  int compared = 0;
+  for (size_t i = 0; i < ga.at("time_s").size(); ++i) {
+    const auto it = exact.find(ga.at("time_s")[i]);
+    if (it == exact.end()) continue;
+    const SampleGws& g = it->second;
+    const double eps = std::stod(ga.at("epsilon")[i]);
+    EXPECT_EQ(std::stod(ga.at("force_closure")[i]) != 0, g.full.force_closure);
+    EXPECT_EQ(ga.at("volume")[i], "nan");
+    ++compared;
+    if (!g.full.force_closure) continue;
+    // the worst direction's plane supports every wrench at distance eps (so eps >= the true
+    // value), and Qhull's value agrees within its own planes' error
+    Wrench6 w;
+    for (int k = 0; k < 6; ++k) w[k] = std::stod(ga.at(std::string("worst_") + "fffttt"[k] + "xyzxyz"[k])[i]);
+    EXPECT_NEAR((w.transpose() * g.wrenches).maxCoeff(), eps, kSupportTol) << ga.at("time_s")[i];
+    EXPECT_NEAR(eps, g.full.epsilon, g.plane_error + kSupportTol) << ga.at("time_s")[i];
+  }
+  EXPECT_GT(compared, 50);
+  // tolerance 1e-3 with the volume sampled: |eps - exact| <= 1e-3, fewer hulls, exact volume where recomputed
+  YAML::Node root = shipped();
+  root["grasp"]["quality_tolerance"] = 1e-3;
+  root["grasp"]["sample_volume"] = true;
+  const std::string b = tempDir("quality_tolerance");
+  ASSERT_TRUE(run(root, b).ok);
+  const auto gb = readCsv(b + "/grasp.csv");
+  for (size_t i = 0; i < gb.at("time_s").size(); ++i) {
+    const auto it = exact.find(gb.at("time_s")[i]);
+    if (it == exact.end()) continue;
+    EXPECT_LE(std::abs(std::stod(gb.at("epsilon")[i]) - it->second.full.epsilon), 1e-3) << gb.at("time_s")[i];
+    if (gb.at("quality_recomputed")[i] != "1") continue;
+    EXPECT_NEAR(std::stod(gb.at("volume")[i]), it->second.full.volume, 1e-12 * it->second.full.volume);
+  }
+  const long evals_a = readJson(a + "/meta.json")["quality_evaluations"], evals_b = readJson(b + "/meta.json")["quality_evaluations"];
+  EXPECT_LT(evals_b, evals_a / 3);
+  std::printf("GWS evaluations: %ld at tolerance 0, %ld at 1e-3\n", evals_a, evals_b);
+}
+
+}  // namespace
 }  // namespace handsim

@@ -55,3 +55,5 @@ grasp:
     breakaway: [f1_j3, f2_j3, f3_j3]
     breakaway_torque_Nm: 0.4      # clutch slips above this motor torque
   cone_edges: 8
+  sample_volume: false            # grasp.csv volume: nan (quality.json has it); true: the full hull every sample
+  quality_tolerance: 0             # > 0: reuse the last sample's quality while no edge wrench moves more (|Δε| <= it)

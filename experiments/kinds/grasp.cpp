@@ -43,6 +43,22 @@ struct GraspConfig : KindConfig {
   std::string friction = "table";                     ///< table | object
   AutoGraspConfig auto_grasp;
   long cone_edges = kDefaultConeEdges;
+  bool sample_volume = false;      ///< grasp.csv: the GWS volume at every sample (the full hull) or NaN
+  double quality_tolerance = 0;    ///< reuse the last sample's quality while no edge wrench moved more
+};
+
+// The last per-sample quality: reused while the same contacts' edge wrenches stay
+// within `tolerance` (max norm). eps is 1-Lipschitz in the Hausdorff distance of
+// the hulls, which is at most the largest wrench displacement: |Δeps| <= tolerance.
+struct QualityCache {
+  std::vector<int> contacts;   // report indices of the active contacts
+  Wrench6Set wrenches;
+  GwsResult quality;
+  bool valid = false;
+  bool reusable(const std::vector<int>& which, const Wrench6Set& W, double tolerance) const {
+    return valid && which == contacts && W.cols() == wrenches.cols() &&
+           (W.cols() == 0 || (W - wrenches).cwiseAbs().maxCoeff() <= tolerance);
+  }
 };
 
 Section<GraspConfig> graspSection() {
@@ -70,7 +86,9 @@ Section<GraspConfig> graspSection() {
   s.sub("materials", &GraspConfig::materials, m)
       .choice("friction", &GraspConfig::friction, "table", {"table", "object"})
       .sub("auto_grasp", &GraspConfig::auto_grasp, a)
-      .integer("cone_edges", &GraspConfig::cone_edges, kDefaultConeEdges, 3);
+      .integer("cone_edges", &GraspConfig::cone_edges, kDefaultConeEdges, 3)
+      .flag("sample_volume", &GraspConfig::sample_volume, false)
+      .num("quality_tolerance", &GraspConfig::quality_tolerance, 0, Check::NonNegative);
   return s;
 }
 
@@ -90,6 +108,8 @@ struct GraspRun : ExperimentRun {
   Eigen::Vector3d p_OCog{0, 0, 0};       // centre of mass of the object in O
   SimTK::State s0;
   CsvTable quality, contact_rows;
+  QualityCache quality_cache;
+  long quality_evaluations = 0;
 
   const HandModel& model() const override { return *plant; }
   SimTK::State& state() override { return s0; }
@@ -232,7 +252,7 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
   model.system().realize(run->s0, SimTK::Stage::Velocity);
   checkClearAtStart(cfg, *desc, *run, obj);
   run->quality.header = {"time_s", "num_contacts", "force_closure", "epsilon", "volume", "worst_fx", "worst_fy",
-                         "worst_fz", "worst_tx", "worst_ty", "worst_tz", "breakaways"};
+                         "worst_fz", "worst_tx", "worst_ty", "worst_tz", "breakaways", "quality_recomputed"};
   run->contact_rows.header = {"time_s", "link", "point", "px_O_m", "py_O_m", "pz_O_m", "nx_O", "ny_O", "nz_O", "fn_N", "mu"};
   return run;
 }
@@ -301,10 +321,17 @@ void GraspRun::sample(const SimTK::State& s, double* row) {
   std::vector<int> which;
   const std::vector<ContactReport> rep = contacts->report(s);
   const std::vector<GraspContact> gcs = activeContacts(s, rep, &which);
-  const GwsResult q = evaluateGrasp(gcs, p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
+  // the quality of this sample's contacts, or the last one while they stay within tolerance
+  const Wrench6Set W = graspEdgeWrenches(gcs, p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
+  const bool recompute = !quality_cache.reusable(which, W, gc->quality_tolerance);
+  if (recompute) {
+    quality_cache = {which, W, computeGwsQuality(W, GwsMeasures{gc->sample_volume}), true};
+    ++quality_evaluations;
+  }
+  const GwsResult& q = quality_cache.quality;
   const Wrench6& w = q.worst_direction;
   quality.row({s.getTime(), static_cast<double>(gcs.size()), q.force_closure ? 1.0 : 0.0, q.epsilon, q.volume, w[0], w[1],
-               w[2], w[3], w[4], w[5], static_cast<double>(breakaways)});
+               w[2], w[3], w[4], w[5], static_cast<double>(breakaways), recompute ? 1.0 : 0.0});
   for (size_t k = 0; k < gcs.size(); ++k) {
     const int i = which[k];
     contact_rows.rowText({formatDouble(s.getTime()), point_link[i], rep[i].point, formatDouble(gcs[k].p_O[0]),
@@ -400,6 +427,7 @@ ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsRe
 void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
   out.files.emplace_back("grasp.csv", quality.text());
   out.files.emplace_back("contacts.csv", contact_rows.text());
+  out.meta["quality_evaluations"] = quality_evaluations;  // samples whose GWS was computed (not reused)
   if (!final_state) return;  // diverged: no final grasp to evaluate
   const SimTK::State& s = *final_state;
   const GraspWrenchSpace gws = computeL1Gws(activeContacts(s, contacts->report(s)), p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
