@@ -169,7 +169,8 @@ Section<IntegratorConfig> integratorSection() {
   s.choice("name", &I::name, "cvode", {"cvode", "cpodes", "rk-merson"})
       .num("accuracy", &I::accuracy, 1e-6, Check::Positive)
       .integer("max_steps", &I::max_steps, 20000000, 1)
-      .num("min_step_s", &I::min_step_s, 1e-14, Check::Positive);
+      .num("min_step_s", &I::min_step_s, 1e-14, Check::Positive)
+      .flag("check_accuracy", &I::check_accuracy, false);
   s.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, I& c) {
     if (c.accuracy >= 1) r.fail(n["accuracy"], p + ".accuracy", "must be < 1");
   });

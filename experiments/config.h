@@ -114,6 +114,7 @@ struct IntegratorConfig {
   double accuracy = 1e-6;
   long max_steps = 20000000;        ///< internal steps before the run fails ("more than max_steps")
   double min_step_s = 1e-14;        ///< a step below this is a step-size collapse: the run fails
+  bool check_accuracy = false;      ///< run again at accuracy / 10 and report the difference (meta.json)
 };
 
 /// Most samples one run may write (duration_s / sample_interval_s + 1); above it

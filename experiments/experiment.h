@@ -30,6 +30,7 @@ struct RunResults {
   nlohmann::ordered_json meta = nlohmann::ordered_json::object();     ///< extra meta.json entries of the kind
   std::vector<std::pair<std::string, std::string>> files;            ///< (file name, content), written by the runner
   std::string verdict;  ///< one line for the user (e.g. why a grasp is not force closure); meta.json "verdict"
+  std::vector<std::string> warnings;  ///< printed by handsim run, meta.json "warnings"
 };
 
 /// One run of a kind: built from a Config (checked against the model), then

@@ -61,6 +61,7 @@ int doRun(const Args& a) {
             << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
   for (const auto& [name, v] : oc.metrics.items()) std::cout << "  " << name << " = " << v.dump() << "\n";
   if (!oc.verdict.empty()) std::cout << "  " << oc.verdict << "\n";
+  for (const std::string& w : oc.warnings) std::cerr << "handsim: warning: " << w << "\n";
   const std::string plot_cmd = cfg.experiment->plotCommand(out);
   if (a.do_plot && cfg.output.plots && !plot_cmd.empty() && plot(plot_cmd) != 0) return 2;
   return oc.ok ? 0 : 3;

@@ -132,10 +132,44 @@ ordered_json metaJson(const Config& cfg, const RunOptions& options, const RunOut
   if (!res.verdict.empty()) meta["verdict"] = res.verdict;
   // what the URDF loader accepted with a change (repaired inertias, skipped meshes)
   if (!hand_warnings.empty()) meta["hand_warnings"] = hand_warnings;
+  if (!out.warnings.empty()) meta["warnings"] = out.warnings;
   for (const auto& [k, v] : res.meta.items()) meta[k] = v;
   meta["config"] = ordered_json::parse(configToJson(cfg));
   meta["wall_time_s"] = out.wall_time_s;
   return meta;
+}
+
+// An integration is inaccurate when a run at a tenth of its accuracy moves a joint by
+// more than this many times the accuracy (rad or m): the global error then exceeds
+// the relative tolerance asked for by an order of magnitude on O(1) joint angles.
+constexpr double kAccuracyCheckFactor = 10;
+
+// integrator.check_accuracy: the same run at accuracy / 10, its moving joints compared
+// with the run's at every sample: max |Δq| estimates the run's global error.
+ordered_json accuracyCheck(const Config& cfg, const std::vector<std::vector<double>>& q_run, RunOutcome& out) {
+  Config tight = cfg;
+  tight.integrator.accuracy = cfg.integrator.accuracy / 10;
+  std::unique_ptr<ExperimentRun> run = cfg.experiment->build(tight);
+  const std::vector<int> moving = movingJoints(run->model());
+  size_t k = 0;
+  double max_dq = 0;
+  const SimulationResult sim = simulate(run->model(), run->state(), simulationOptions(tight, *run), [&](const SimTK::State& s) {
+    for (size_t j = 0; k < q_run.size() && j < moving.size(); ++j)
+      max_dq = std::max(max_dq, std::abs(s.getQ()[run->model().joints()[moving[j]].q_index] - q_run[k][j]));
+    ++k;
+  });
+  ordered_json j;
+  j["accuracy"] = tight.integrator.accuracy;
+  j["status"] = sim.status == RunStatus::Ok ? "ok" : "failed";
+  j["max_joint_difference"] = max_dq;
+  j["samples_compared"] = std::min(k, q_run.size());
+  const bool inaccurate = sim.status != RunStatus::Ok || max_dq > kAccuracyCheckFactor * cfg.integrator.accuracy;
+  j["verdict"] = inaccurate ? "inaccurate" : "consistent";
+  if (inaccurate)
+    out.warnings.push_back("integrator " + cfg.integrator.name + " at accuracy " + formatDouble(cfg.integrator.accuracy) +
+                           ": a run at " + formatDouble(tight.integrator.accuracy) + " differs by " + formatDouble(max_dq) +
+                           " (rad or m) in the joints: the trajectory is not accurate; tighten integrator.accuracy or use cvode");
+  return j;
 }
 
 }  // namespace
@@ -161,8 +195,13 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   CsvWriter csv((dir / "trajectory.csv").string(), header);
   std::vector<double> row(header.size());
   LastGood last_good;
+  std::vector<std::vector<double>> q_samples;  // for integrator.check_accuracy
   auto onSample = [&](const SimTK::State& s) {
     last_good.add(s, model, moving);
+    if (cfg.integrator.check_accuracy) {
+      q_samples.emplace_back();
+      for (int j : moving) q_samples.back().push_back(s.getQ()[model.joints()[j].q_index]);
+    }
     size_t c = 0;
     row[c++] = s.getTime();
     for (int j : moving) row[c++] = s.getQ()[model.joints()[j].q_index];
@@ -192,8 +231,10 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   }
   RunResults res;
   run->finish(last, res);
+  if (cfg.integrator.check_accuracy && out.ok) res.meta["accuracy_check"] = accuracyCheck(cfg, q_samples, out);
   out.metrics = res.metrics;
   out.verdict = res.verdict;
+  out.warnings.insert(out.warnings.begin(), res.warnings.begin(), res.warnings.end());
   ordered_json files;
   files["trajectory.csv"] = fs::path(traj).filename().string();
   for (const auto& [name, content] : res.files) {

@@ -24,6 +24,7 @@ struct RunOutcome {
   nlohmann::ordered_json metrics = nlohmann::ordered_json::object();  ///< the kind's metrics (null: not defined)
   double wall_time_s = 0;
   std::string verdict;    ///< the kind's one-line verdict (RunResults::verdict), "" if none
+  std::vector<std::string> warnings;  ///< e.g. the accuracy check found the run inaccurate (meta.json "warnings")
   /// Metric `name` (NaN when null or absent).
   double metric(const std::string& name) const;
 };

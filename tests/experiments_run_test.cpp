@@ -94,6 +94,44 @@ TEST(ExperimentsRun, PaperContactConfigHitsTheWall) {
   EXPECT_GE(meta["integrator"]["root_events"].get<long>(), 1);
 }
 
+// The paper's finger into a wall 3 mm short of its free end (the work-precision
+// scenario), 2 s, with integrator.check_accuracy.
+RunOutcome checkedRun(const std::string& integrator, double accuracy, nlohmann::json& meta) {
+  const std::string path = test::shippedConfig("barrett_paper_contact.yaml");
+  YAML::Node root = readConfigYaml(path);
+  setConfigPath(root, "objects.0.position_mm", YAML::Load("[80.6, 0, 0]"));
+  setConfigPath(root, "duration_s", YAML::Node("2.0"));
+  setConfigPath(root, "sample_interval_s", YAML::Node("0.01"));
+  setConfigPath(root, "integrator.name", YAML::Node(integrator));
+  setConfigPath(root, "integrator.accuracy", YAML::Node(formatDouble(accuracy)));
+  setConfigPath(root, "integrator.check_accuracy", YAML::Node("true"));
+  const std::string out = test::freshDir("checked_" + integrator);
+  const RunOutcome oc = runExperiment(parseConfig(root, path), out);
+  meta = nlohmann::json::parse(test::slurp(out + "/meta.json"));
+  return oc;
+}
+
+TEST(ExperimentsRun, AccuracyCheckFlagsAnInaccurateRunAndPassesAnAccurateOne) {
+  // RK-Merson at 1e-2 drifts by ~0.1 rad from its own run at 1e-3: reported, not silent
+  nlohmann::json loose, tight;
+  const RunOutcome bad = checkedRun("rk-merson", 1e-2, loose);
+  ASSERT_TRUE(bad.ok) << bad.reason;
+  EXPECT_EQ(loose["accuracy_check"]["verdict"], "inaccurate");
+  EXPECT_GT(loose["accuracy_check"]["max_joint_difference"].get<double>(), 10 * 1e-2);
+  ASSERT_TRUE(loose.contains("warnings"));
+  bool named = false;
+  for (const auto& w : loose["warnings"]) named |= w.get<std::string>().find("not accurate") != std::string::npos;
+  EXPECT_TRUE(named) << loose["warnings"];
+  // and the sampled-peak caveat of a Simbody integrator
+  EXPECT_NE(loose["warnings"].dump().find("sampled extremes"), std::string::npos);
+  // CVODE at 1e-6 agrees with its run at 1e-7 to the tolerance asked for
+  const RunOutcome good = checkedRun("cvode", 1e-6, tight);
+  ASSERT_TRUE(good.ok) << good.reason;
+  EXPECT_EQ(tight["accuracy_check"]["verdict"], "consistent");
+  EXPECT_LT(tight["accuracy_check"]["max_joint_difference"].get<double>(), 10 * 1e-6);
+  EXPECT_FALSE(tight.contains("warnings"));
+}
+
 TEST(ExperimentsRun, SweepConfigsParseAndTheirFirstRunValidates) {
   for (const char* f : {"stiffness_sweep.yaml", "gain_sweep.yaml"}) {
     const Config cfg = loadConfig(test::shippedConfig(f));

@@ -89,6 +89,8 @@ integrator:
   accuracy: 1.0e-6
   max_steps: 20000000          # internal steps before the run fails
   min_step_s: 1.0e-14          # a step below this is a step-size collapse: the run fails
+  check_accuracy: false        # true: run again at accuracy/10; meta.json accuracy_check, a warning
+                               # when a joint differs by more than 10 x accuracy (rad or m)
 duration_s: 1.0
 sample_interval_s: 0.001
 output:

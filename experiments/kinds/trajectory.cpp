@@ -79,6 +79,7 @@ struct TrajectoryRun : ExperimentRun {
   SimTK::Vector q0, qf;                   // actuated initial / final target
   SimTK::State s0;
   std::unique_ptr<MetricsAccumulator> metrics;
+  std::string integrator;                 // cfg.integrator.name (which extremes are located)
   std::vector<double> err, qa, tip_err, fn;
   std::vector<long> saturated_samples;    // per actuated joint: samples at its torque limit
 
@@ -241,6 +242,7 @@ std::unique_ptr<TrajectoryRun> buildRun(const Config& cfg) {
   }
   const bool ctrl = run->controller != nullptr;
   std::vector<double> q0v(run->q0.begin(), run->q0.end()), qfv(run->qf.begin(), run->qf.end());
+  run->integrator = cfg.integrator.name;
   run->metrics = std::make_unique<MetricsAccumulator>(cfg.duration_s, ctrl ? q0v : std::vector<double>{},
                                                       ctrl ? qfv : std::vector<double>{});
   return run;
@@ -306,6 +308,9 @@ void TrajectoryRun::sample(const SimTK::State& s, double* row) {
 
 void TrajectoryRun::finish(const SimTK::State*, RunResults& out) {
   const RunMetrics m = metrics->finish();
+  if (contacts && integratorFromName(integrator) != IntegratorKind::Cvode)
+    out.warnings.push_back("peak_fn_N and min_fn_N are the sampled extremes: only cvode locates them between samples "
+                           "(an impact shorter than sample_interval_s can be missed)");
   const auto names = metricNames();
   const auto values = metricValues(m);
   for (size_t i = 0; i < names.size(); ++i)
