@@ -146,10 +146,12 @@ def hand_scale(d, micro_rows, macro):
             out.append(f"| same, MuJoCo Euler 0.1 ms (1 ms is unstable after breakaway) | "
                        f"{fnum(hse[0]['wall_ms_best']):.0f} ms vs {fnum(m4[0]['wall_ms_best']):.0f} ms: "
                        f"{fnum(hse[0]['wall_ms_best']) / fnum(m4[0]['wall_ms_best']):.2f}x | - |")
-    c, u = micro_us(micro_rows, "BM_StateDerivative_Barrett/contacts:0"), micro_us(micro_rows, "BM_StateDerivative_BarrettUncoupled/contacts:0")
-    if c == c and u == u:
-        out.append(f"| coupled / uncoupled Barrett derivative <= 1.2 | {c:.1f} / {u:.1f} us = {c / u:.2f} | "
-                   f"{'met' if c / u <= 1.2 else 'not met'} |")
+    u = micro_us(micro_rows, "BM_StateDerivative_BarrettUncoupled/contacts:0")
+    r, c = micro_us(micro_rows, "BM_StateDerivative_BarrettReduced/contacts:0"), micro_us(micro_rows, "BM_StateDerivative_Barrett/contacts:0")
+    if r == r and u == u:
+        out.append(f"| coupled / uncoupled Barrett derivative <= 1.2 (CVODE's: explicit coupling rows) | "
+                   f"{r:.1f} / {u:.1f} us = {r / u:.2f} (Simbody's CoordinateCoupler: {c:.1f} us = {c / u:.2f}) | "
+                   f"{'met' if r / u <= 1.2 else 'not met'} |")
     for n, bound, label in ((4, 500, "4"), (10, 2000, "10")):
         t = micro_us(micro_rows, f"BM_EvaluateGraspEpsilon/contacts:{n}/perturbed:1")
         if t == t:
