@@ -11,7 +11,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdint>
 #include <functional>
 #include <limits>
 #include <sstream>
@@ -179,7 +178,7 @@ Polytope3 slice(const GraspWrenchSpace& gws, int free_start, const Eigen::Vector
 // boundary of hull(S)) and the facets must form a closed complex (every ridge
 // shared by exactly two facets), which a beneath-beyond construction from a
 // simplex makes cover that boundary exactly once. Any failure (degenerate
-// facet, cone ridges that do not pair up, certificate violated, origin not strictly
+// facet, inconsistent ridge walk, certificate violated, origin not strictly
 // inside) falls back to the full Qhull hull, so results never get worse.
 // ---------------------------------------------------------------------------
 
@@ -207,6 +206,7 @@ struct EpaFacet {
   bool alive = true;
   int marked_by = -1;    // last added point that classified this facet
   bool seen = false;     // that point is beyond (or on) the plane
+  std::array<int, kDim> cone{};  // once seen: cone facet built on the ridge opposite v[j]
 };
 
 /// A queued facet: margin m = -b and id; the heap is ordered nearest first
@@ -297,103 +297,34 @@ bool initialSimplex(EpaPolytope& P) {
   return true;
 }
 
-/// A ridge through the new point p of one cone facet, in the linking hash
-/// table: the cone facet, the slot of the vertex it omits, whether its partner
-/// was found, and the key of its vertex set (ridgeKey); stamp marks the
-/// linkCones call that filled the entry (older ones count as empty: no clearing).
-struct ConeRidge {
-  std::array<std::uint64_t, 2> key{};
-  int facet = 0;
-  int slot = 0;
-  unsigned stamp = 0;
-  bool paired = false;
-};
-
-/// Zobrist value of a wrench id (splitmix64 finaliser); a set hashes to the sum.
-std::uint64_t idHash(int id) {
-  std::uint64_t z = static_cast<std::uint64_t>(id) * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  return z ^ (z >> 31);
+/// Slot of vertex id in facet f (kDim if absent).
+int slotOf(const EpaFacet& f, int id) {
+  return static_cast<int>(std::find(f.v.begin(), f.v.end(), id) - f.v.begin());
 }
 
-/// Key of the vertex set of f without slot k: for at most 128 wrenches the
-/// exact 128-bit set of ids; else (Zobrist sum, 0), which sameRidge confirms.
-std::array<std::uint64_t, 2> ridgeKey(const EpaFacet& f, int k, bool bitset) {
-  std::array<std::uint64_t, 2> key{};
-  for (int i = 0; i < kDim; ++i) {
-    if (i == k) continue;
-    if (bitset) {
-      key[f.v[i] >> 6] |= std::uint64_t{1} << (f.v[i] & 63);
-    } else {
-      key[0] += idHash(f.v[i]);
-    }
+/// Neighbour of cone facet `nid` (built on the horizon ridge of visible facet
+/// `fid` opposite vertex slot j) across its ridge opposite slot k != j: that
+/// ridge is p + F3, F3 = f.v minus {v_j, v_k}. Rotate about F3 through the
+/// visible facets (cross the ridge opposite b, which holds a) until the next
+/// facet is hidden; the cone facet there is the neighbour. -1 if the complex is
+/// inconsistent (numerical trouble).
+int coneNeighbour(const EpaPolytope& P, int p, int fid, int j, int k) {
+  int cur = fid;
+  int a = P.facets[fid].v[j];
+  int b = P.facets[fid].v[k];
+  for (size_t steps = 0; steps < P.facets.size(); ++steps) {
+    const int sb = slotOf(P.facets[cur], b);
+    if (sb == kDim) return -1;
+    const int h = P.facets[cur].adj[sb];
+    const EpaFacet& fh = P.facets[h];
+    if (fh.marked_by == p && !fh.seen) return P.facets[cur].cone[sb];
+    const int back = static_cast<int>(std::find(fh.adj.begin(), fh.adj.end(), cur) - fh.adj.begin());
+    if (back == kDim) return -1;
+    b = a;
+    a = fh.v[back];
+    cur = h;
   }
-  return key;
-}
-
-/// Exact test that facets f, g (both holding p) have the same ridge through p:
-/// f.v without slot sf is a subset of g.v without slot sg (both have kDim - 1 ids).
-bool sameRidge(const EpaFacet& f, int sf, const EpaFacet& g, int sg) {
-  // count the ids of f's ridge found in g's ridge (branch-free: the common case is a match)
-  int found = 0;
-  for (int i = 0; i < kDim; ++i) {
-    int hits = 0;
-    for (int j = 0; j < kDim; ++j) hits += (g.v[j] == f.v[i]) & (j != sg);
-    found += hits & (i != sf);
-  }
-  return found == kDim - 1;
-}
-
-/// Links the cone facets [first, first + apex.size()) (p at slot apex[c])
-/// across their ridges through p. The cone's ridge p + F omits one more vertex
-/// of a horizon ridge R, so F is a (kDim - 3)-face of the horizon; the horizon
-/// (boundary of the visible region, a closed (kDim - 2)-manifold) holds every
-/// such F in exactly two ridges, and the cone facets over those two are the
-/// neighbours: pair them in a hash table keyed by the ridge's vertex set
-/// (ridgeKey, exact). The pairing is the same as any walk around F would find;
-/// a ridge met other than exactly twice means an inconsistent complex
-/// (numerical trouble): false, and the caller falls back to the full hull.
-bool linkCones(EpaPolytope& P, int first, const std::vector<int>& apex) {
-  thread_local std::vector<ConeRidge> table;
-  thread_local unsigned stamp = 0;
-  size_t size = 16;
-  while (size < (kDim - 1) * apex.size()) size *= 2;  // load <= 1/2: each key is met twice
-  if (table.size() < size || ++stamp == 0) {
-    table.assign(std::max(size, table.size()), ConeRidge{});
-    stamp = 1;
-  }
-  const size_t mask = size - 1;
-  const bool bitset = P.W.cols() <= 128;
-  long unpaired = 0;
-  for (size_t c = 0; c < apex.size(); ++c) {
-    const int nid = first + static_cast<int>(c);
-    const EpaFacet& nf = P.facets[nid];
-    for (int k = 0; k < kDim; ++k) {
-      if (k == apex[c]) continue;
-      const std::array<std::uint64_t, 2> key = ridgeKey(nf, k, bitset);
-      const std::uint64_t h = (key[0] ^ (key[1] * 0x9E3779B97F4A7C15ull)) * 0xBF58476D1CE4E5B9ull;
-      // linear probing to this ridge's entry or an empty one
-      size_t i = static_cast<size_t>(h >> 32) & mask;
-      while (table[i].stamp == stamp &&
-             (table[i].key[0] != key[0] || table[i].key[1] != key[1] ||  // two words, no memcmp
-              (!bitset && !sameRidge(nf, k, P.facets[table[i].facet], table[i].slot)))) {
-        i = (i + 1) & mask;
-      }
-      ConeRidge& e = table[i];
-      if (e.stamp != stamp) {  // first cone facet over this ridge: wait for its partner
-        e = ConeRidge{key, nid, k, stamp, false};
-        ++unpaired;
-        continue;
-      }
-      if (e.paired || e.facet == nid) return false;  // a third facet on the ridge
-      P.facets[e.facet].adj[e.slot] = nid;
-      P.facets[nid].adj[k] = e.facet;
-      e.paired = true;
-      --unpaired;
-    }
-  }
-  return unpaired == 0;
+  return -1;
 }
 
 /// Plane of the cone facet over the horizon ridge between visible f and hidden
@@ -425,12 +356,10 @@ bool setConePlane(const EpaPolytope& P, const EpaFacet& f, const EpaFacet& g, co
 bool addPoint(EpaPolytope& P, int p, int seen_by_p) {
   const Wrench6 w = P.W.col(p);
   const double coplanar = kEpaCoplanarTolerance * P.scale;
-  thread_local std::vector<int> visible;
-  thread_local std::vector<std::pair<int, int>> horizon;  // (visible facet, slot towards a hidden one)
-  visible.assign(1, seen_by_p);
-  horizon.clear();
+  std::vector<int> visible = {seen_by_p};
   P.facets[seen_by_p].marked_by = p;
   P.facets[seen_by_p].seen = true;
+  std::vector<std::pair<int, int>> horizon;  // (visible facet, slot towards a hidden one)
   for (size_t i = 0; i < visible.size(); ++i) {
     for (int j = 0; j < kDim; ++j) {
       EpaFacet& g = P.facets[P.facets[visible[i]].adj[j]];
@@ -443,9 +372,7 @@ bool addPoint(EpaPolytope& P, int p, int seen_by_p) {
     }
   }
   // cone over each horizon ridge: replace the visible facet's vertex opposite it by p
-  const int first = static_cast<int>(P.facets.size());
-  thread_local std::vector<int> apex;
-  apex.clear();
+  std::vector<int> cones;
   for (const auto& [fid, j] : horizon) {
     EpaFacet nf;
     nf.v = P.facets[fid].v;
@@ -455,10 +382,19 @@ bool addPoint(EpaPolytope& P, int p, int seen_by_p) {
     if (!setConePlane(P, P.facets[fid], P.facets[g], w, nf)) return false;
     const int nid = pushFacet(P, nf);
     for (int& back : P.facets[g].adj) back = back == fid ? nid : back;
-    apex.push_back(j);
+    P.facets[fid].cone[j] = nid;
+    cones.push_back(nid);
   }
   // link the cone facets to each other across their ridges through p
-  if (!linkCones(P, first, apex)) return false;
+  for (size_t c = 0; c < horizon.size(); ++c) {
+    const auto [fid, j] = horizon[c];
+    for (int k = 0; k < kDim; ++k) {
+      if (k == j) continue;
+      const int neighbour = coneNeighbour(P, p, fid, j, k);
+      if (neighbour < 0) return false;
+      P.facets[cones[c]].adj[k] = neighbour;
+    }
+  }
   for (int fid : visible) P.facets[fid].alive = false;
   P.in_s[p] = 1;
   P.s_ids.push_back(p);
@@ -470,13 +406,11 @@ bool addPoint(EpaPolytope& P, int p, int seen_by_p) {
 /// kEpaCertificateTolerance: A S + b <= tol as one matrix product.
 bool certify(const EpaPolytope& P) {
   const double tol = kEpaCertificateTolerance * P.scale;
-  // S as rows: the facet test max_s a . s + b is then 6 column axpys per facet
-  thread_local Eigen::Matrix<double, Eigen::Dynamic, kDim> St;
-  St.resize(static_cast<Eigen::Index>(P.s_ids.size()), kDim);
-  for (size_t i = 0; i < P.s_ids.size(); ++i) St.row(i) = P.W.col(P.s_ids[i]).transpose();
+  std::vector<int> alive;
   for (size_t fid = 0; fid < P.facets.size(); ++fid) {
     const EpaFacet& f = P.facets[fid];
     if (!f.alive) continue;
+    alive.push_back(static_cast<int>(fid));
     for (int g : f.adj) {
       const std::array<int, kDim>& back = P.facets[g].adj;
       if (!P.facets[g].alive || std::find(back.begin(), back.end(), static_cast<int>(fid)) == back.end()) {
@@ -486,11 +420,17 @@ bool certify(const EpaPolytope& P) {
     for (int id : f.v) {
       if (std::abs(f.a.dot(P.W.col(id)) + f.b) > tol) return false;
     }
-    const double worst = (St.col(0) * f.a(0) + St.col(1) * f.a(1) + St.col(2) * f.a(2) +
-                          St.col(3) * f.a(3) + St.col(4) * f.a(4) + St.col(5) * f.a(5)).maxCoeff();
-    if (worst + f.b > tol) return false;
   }
-  return true;
+  Eigen::Matrix<double, Eigen::Dynamic, kDim> A(alive.size(), kDim);
+  Eigen::VectorXd b(alive.size());
+  Eigen::Matrix<double, kDim, Eigen::Dynamic> S(kDim, P.s_ids.size());
+  for (size_t k = 0; k < alive.size(); ++k) {
+    A.row(k) = P.facets[alive[k]].a.transpose();
+    b(k) = P.facets[alive[k]].b;
+  }
+  for (size_t i = 0; i < P.s_ids.size(); ++i) S.col(i) = P.W.col(P.s_ids[i]);
+  const Eigen::VectorXd worst = (A * S).rowwise().maxCoeff() + b;
+  return worst.maxCoeff() <= tol;
 }
 
 /// Outcome of the expanding polytope.
