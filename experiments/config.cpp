@@ -170,6 +170,7 @@ Section<IntegratorConfig> integratorSection() {
       .num("accuracy", &I::accuracy, 1e-6, Check::Positive)
       .integer("max_steps", &I::max_steps, 20000000, 1)
       .num("min_step_s", &I::min_step_s, 1e-14, Check::Positive)
+      .num("abs_tolerance_scale", &I::abs_tolerance_scale, 1e-3, Check::Positive)
       .flag("check_accuracy", &I::check_accuracy, false);
   s.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, I& c) {
     if (c.accuracy >= 1) r.fail(n["accuracy"], p + ".accuracy", "must be < 1");

@@ -114,6 +114,7 @@ struct IntegratorConfig {
   double accuracy = 1e-6;
   long max_steps = 20000000;        ///< internal steps before the run fails ("more than max_steps")
   double min_step_s = 1e-14;        ///< a step below this is a step-size collapse: the run fails
+  double abs_tolerance_scale = 1e-3;  ///< CVODE: atol = accuracy * this, on every state (rad, m, rad/s, m/s, J)
   bool check_accuracy = false;      ///< run again at accuracy / 10 and report the difference (meta.json)
 };
 

@@ -96,6 +96,7 @@ SimulationOptions simulationOptions(const Config& cfg, ExperimentRun& run) {
   SimulationOptions so;
   so.integrator = cfg.integrator.name;
   so.accuracy = cfg.integrator.accuracy;
+  so.abs_tolerance_scale = cfg.integrator.abs_tolerance_scale;
   so.t_final_s = run.finalTime(cfg);
   so.sample_dt_s = cfg.sample_interval_s;
   so.max_steps = cfg.integrator.max_steps;

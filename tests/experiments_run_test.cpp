@@ -132,6 +132,26 @@ TEST(ExperimentsRun, AccuracyCheckFlagsAnInaccurateRunAndPassesAnAccurateOne) {
   EXPECT_FALSE(tight.contains("warnings"));
 }
 
+TEST(ExperimentsRun, AbsoluteToleranceScaleReachesCvode) {
+  // the paper's impact at atol = 1e-3 (default) and 1e-1 x accuracy: fewer steps, the same located peak
+  const std::string path = test::shippedConfig("barrett_paper_contact.yaml");
+  double peak[2], steps[2];
+  const char* scales[] = {"1.0e-3", "1.0e-1"};
+  for (int k = 0; k < 2; ++k) {
+    YAML::Node root = readConfigYaml(path);
+    setConfigPath(root, "duration_s", YAML::Node("0.1"));
+    setConfigPath(root, "sample_interval_s", YAML::Node("0.001"));
+    setConfigPath(root, "integrator.abs_tolerance_scale", YAML::Node(scales[k]));
+    const std::string out = test::freshDir(std::string("atol_") + std::to_string(k));
+    const RunOutcome oc = runExperiment(parseConfig(root, path), out);
+    ASSERT_TRUE(oc.ok) << oc.reason;
+    peak[k] = oc.metric("peak_fn_N");
+    steps[k] = nlohmann::json::parse(test::slurp(out + "/meta.json"))["integrator"]["steps"].get<double>();
+  }
+  EXPECT_LT(steps[1], steps[0]);
+  EXPECT_NEAR(peak[1], peak[0], 1e-5 * peak[0]);  // both to the integrator's accuracy 1e-6
+}
+
 TEST(ExperimentsRun, SweepConfigsParseAndTheirFirstRunValidates) {
   for (const char* f : {"stiffness_sweep.yaml", "gain_sweep.yaml"}) {
     const Config cfg = loadConfig(test::shippedConfig(f));

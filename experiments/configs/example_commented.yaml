@@ -89,6 +89,7 @@ integrator:
   accuracy: 1.0e-6
   max_steps: 20000000          # internal steps before the run fails
   min_step_s: 1.0e-14          # a step below this is a step-size collapse: the run fails
+  abs_tolerance_scale: 1.0e-3  # cvode: absolute tolerance = accuracy x this, on every state
   check_accuracy: false        # true: run again at accuracy/10; meta.json accuracy_check, a warning
                                # when a joint differs by more than 10 x accuracy (rad or m)
 duration_s: 1.0
