@@ -51,41 +51,27 @@ std::vector<handsim::GraspContact> sphereGrasp(int num_contacts, bool perturbed)
   return g;
 }
 
-void BM_EvaluateGrasp(benchmark::State& state) {
+// One quality evaluation per iteration, with or without the volume (full hull).
+void evaluate(benchmark::State& state, handsim::GwsMeasures measures) {
   const std::vector<handsim::GraspContact> g =
       sphereGrasp(static_cast<int>(state.range(0)), state.range(1) != 0);
   for (auto _ : state) {
-    const handsim::GwsResult q = handsim::evaluateGrasp(g, Eigen::Vector3d::Zero(), kRadius_m, 8);
+    const handsim::GwsResult q = handsim::evaluateGrasp(g, Eigen::Vector3d::Zero(), kRadius_m, 8, measures);
     benchmark::DoNotOptimize(q.epsilon);
   }
 }
-BENCHMARK(BM_EvaluateGrasp)
-    ->ArgNames({"contacts", "perturbed"})
-    ->Args({3, 0})
-    ->Args({4, 0})
-    ->Args({3, 1})
-    ->Args({4, 1})
-    ->Args({10, 1})
-    ->Unit(benchmark::kMicrosecond);
+
+void graspArgs(benchmark::internal::Benchmark* b) {
+  b->ArgNames({"contacts", "perturbed"})->Args({3, 0})->Args({4, 0})->Args({3, 1})->Args({4, 1})->Args({10, 1});
+  b->Unit(benchmark::kMicrosecond);
+}
+
+// The full hull (Qhull): epsilon and volume.
+void BM_EvaluateGrasp(benchmark::State& state) { evaluate(state, handsim::GwsMeasures{true}); }
+BENCHMARK(BM_EvaluateGrasp)->Apply(graspArgs);
 
 // Epsilon, force closure and worst direction only (volume = NaN): the partial hull.
-void BM_EvaluateGraspEpsilon(benchmark::State& state) {
-  const std::vector<handsim::GraspContact> g =
-      sphereGrasp(static_cast<int>(state.range(0)), state.range(1) != 0);
-  const handsim::GwsMeasures epsilon_only{false};
-  for (auto _ : state) {
-    const handsim::GwsResult q =
-        handsim::evaluateGrasp(g, Eigen::Vector3d::Zero(), kRadius_m, 8, epsilon_only);
-    benchmark::DoNotOptimize(q.epsilon);
-  }
-}
-BENCHMARK(BM_EvaluateGraspEpsilon)
-    ->ArgNames({"contacts", "perturbed"})
-    ->Args({3, 0})
-    ->Args({4, 0})
-    ->Args({3, 1})
-    ->Args({4, 1})
-    ->Args({10, 1})
-    ->Unit(benchmark::kMicrosecond);
+void BM_EvaluateGraspEpsilon(benchmark::State& state) { evaluate(state, handsim::GwsMeasures{false}); }
+BENCHMARK(BM_EvaluateGraspEpsilon)->Apply(graspArgs);
 
 }  // namespace

@@ -190,21 +190,7 @@ Scene makeScene(const handsim::Config& cfg, const handsim::HandModel& model) {
       sc.motors[c.motor].clutch = static_cast<int>(sc.clutches.size());
       sc.clutches.push_back(c);
     }
-  // joints before each link (auto_grasp.cpp's path_)
-  const handsim::HandDescription& d = model.description();
-  sc.path.resize(model.links().size());
-  for (size_t l = 0; l < model.links().size(); ++l) {
-    std::string link = model.links()[l].name;
-    for (;;) {
-      int jp = -1;
-      for (size_t k = 0; k < d.joints.size(); ++k)
-        if (d.joints[k].child == link) jp = static_cast<int>(k);
-      if (jp < 0) break;
-      if (sc.joints[jp].type != handsim::JointType::Fixed) sc.path[l].push_back(jp);
-      link = d.joints[jp].parent;
-    }
-    std::reverse(sc.path[l].begin(), sc.path[l].end());
-  }
+  sc.path = handsim::jointsBeforeLinks(model);  // joints before each link, as auto_grasp.cpp
   sc.duration_s = cfg.duration_s;
   sc.Ke = cfg.objects.at(0).stiffness_N_per_m;
   sc.Be = cfg.objects.at(0).damping_N_s_per_m;

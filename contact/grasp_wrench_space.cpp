@@ -235,6 +235,18 @@ int pushFacet(EpaPolytope& P, const EpaFacet& f) {
   return id;
 }
 
+/// Offset and orientation of facet f with unit normal f.a: b = -a . (vertex centroid),
+/// the plane through its vertices symmetric in them, flipped so the interior point is inside.
+void orientThroughCentroid(const EpaPolytope& P, EpaFacet& f) {
+  Wrench6 centroid = Wrench6::Zero();
+  for (int id : f.v) centroid += P.W.col(id);
+  f.b = -f.a.dot(centroid / kDim);
+  if (f.a.dot(P.interior) + f.b > 0.0) {
+    f.a = -f.a;
+    f.b = -f.b;
+  }
+}
+
 /// Plane through the 6 wrenches f.v, outward (interior point on the negative side).
 /// Normal: the last Householder vector of the 6x5 edge matrix (orthogonal to all edges).
 bool setFacetPlane(const EpaPolytope& P, EpaFacet& f) {
@@ -246,14 +258,7 @@ bool setFacetPlane(const EpaPolytope& P, EpaFacet& f) {
   }
   f.a = qr.householderQ() * Wrench6::Unit(kDim - 1);
   f.a.normalize();
-  // b = -a . (vertex centroid): the plane through the simplex, symmetric in its vertices
-  Wrench6 centroid = Wrench6::Zero();
-  for (int id : f.v) centroid += P.W.col(id);
-  f.b = -f.a.dot(centroid / kDim);
-  if (f.a.dot(P.interior) + f.b > 0.0) {
-    f.a = -f.a;
-    f.b = -f.b;
-  }
+  orientThroughCentroid(P, f);
   return true;
 }
 
@@ -341,13 +346,7 @@ bool setConePlane(const EpaPolytope& P, const EpaFacet& f, const EpaFacet& g, co
   const double norm = a.norm();
   if (norm <= kEpaDegenerateTolerance * (std::abs(d_f) + std::abs(d_g))) return setFacetPlane(P, nf);
   nf.a = a / norm;
-  Wrench6 centroid = Wrench6::Zero();
-  for (int id : nf.v) centroid += P.W.col(id);
-  nf.b = -nf.a.dot(centroid / kDim);
-  if (nf.a.dot(P.interior) + nf.b > 0.0) {
-    nf.a = -nf.a;
-    nf.b = -nf.b;
-  }
+  orientThroughCentroid(P, nf);
   return true;
 }
 

@@ -89,21 +89,7 @@ AutoGraspController::AutoGraspController(const HandModel& model, const AutoGrasp
     clutch_of_motor_[c.motor] = static_cast<int>(clutches_.size());
     clutches_.push_back(c);
   }
-  // joints before each link: walk child -> parent up to the root
-  const HandDescription& d = model.description();
-  path_.resize(model.links().size());
-  for (size_t l = 0; l < model.links().size(); ++l) {
-    std::string link = model.links()[l].name;
-    for (;;) {
-      int jp = -1;
-      for (size_t k = 0; k < d.joints.size(); ++k)
-        if (d.joints[k].child == link) jp = static_cast<int>(k);
-      if (jp < 0) break;
-      if (joints[jp].type != JointType::Fixed) path_[l].push_back(jp);
-      link = d.joints[jp].parent;
-    }
-    std::reverse(path_[l].begin(), path_[l].end());
-  }
+  path_ = jointsBeforeLinks(model);  // joints before each link, root first
 }
 
 const AutoGraspController::Mode& AutoGraspController::mode(const SimTK::State& s) const {

@@ -1,5 +1,6 @@
 #include "model/hand_model.h"
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 
@@ -293,6 +294,25 @@ std::string HandModel::summaryJson() const {
   j["couplings"] = cpl;
   j["total_mass_kg"] = totalMass();
   return j.dump(2);
+}
+
+std::vector<std::vector<int>> jointsBeforeLinks(const HandModel& model) {
+  // walk child -> parent up to the root
+  const HandDescription& d = model.description();
+  std::vector<std::vector<int>> path(model.links().size());
+  for (size_t l = 0; l < model.links().size(); ++l) {
+    std::string link = model.links()[l].name;
+    for (;;) {
+      int jp = -1;
+      for (size_t k = 0; k < d.joints.size(); ++k)
+        if (d.joints[k].child == link) jp = static_cast<int>(k);
+      if (jp < 0) break;
+      if (model.joints()[jp].type != JointType::Fixed) path[l].push_back(jp);
+      link = d.joints[jp].parent;
+    }
+    std::reverse(path[l].begin(), path[l].end());
+  }
+  return path;
 }
 
 SimTK::Vector getActuatedQ(const HandModel& model, const SimTK::State& state) {

@@ -119,6 +119,10 @@ class HandModel {
   bool finalized_ = false;
 };
 
+/// For every link (index into model.links()), the moving joints (indices into
+/// model.joints()) on its path from the root, root first.
+std::vector<std::vector<int>> jointsBeforeLinks(const HandModel& model);
+
 /// Independent coordinates qa (rad or m) of a state.
 SimTK::Vector getActuatedQ(const HandModel& model, const SimTK::State& state);
 SimTK::Vector getActuatedU(const HandModel& model, const SimTK::State& state);
