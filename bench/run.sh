@@ -2,7 +2,8 @@
 # The benchmark suite, in one run (~10 min on 2 cores):
 #   micro (Google Benchmark), macro (paper configs, real-time factor),
 #   work-precision (handsim integrators) + MuJoCo peer, sweeps (throughput,
-#   time outside integration via callgrind), then the plots and the table.
+#   time outside integration via callgrind), grasp planning (plan_bench.sh),
+#   then the plots and the table.
 # Usage: bench/run.sh [BUILD_DIR] [--quick]
 # Writes bench/results/*.csv, *.png, table.md, machine.txt.
 set -euo pipefail
@@ -83,6 +84,9 @@ if command -v valgrind >/dev/null; then
   callgrind_annotate --inclusive=yes --threshold=100 "$TMP/cg.out" 2>/dev/null > "$TMP/cg.txt"
   $PY "$HERE/plot_results.py" callgrind "$TMP/cg.txt" > "$OUT/sweep_profile.csv"
 fi
+
+echo "== grasp planning (kind plan)"
+bash "$HERE/plan_bench.sh" "$BUILD" "$OUT/plan.csv" >/dev/null
 
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/machine.txt"
 echo "== plots and table"

@@ -24,6 +24,10 @@ struct ContactPointSpec {
   std::string link;
   SimTK::Vec3 p_L{0};
   double radius_m = 0;
+  /// Outward unit normal, in L, of the box face or mesh facet the point was sampled
+  /// on (contact/link_contact_points.h: the face point is p_L + radius_m n_L); 0 for
+  /// spheres, cylinders and points given by hand.
+  SimTK::Vec3 n_L{0};
   /// Coulomb coefficients of this point's pairs (e.g. from the material
   /// friction table for the link's and the object's materials); < 0: the
   /// object's material mu_static / mu_dynamic.

@@ -171,7 +171,8 @@ std::vector<bool> repeatedPlanes(const ConvexMesh& hull) {
 
 // Mesh rule (see the header): points in G on the hull facets of the selected faces.
 void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, const LinkContactSampling& sampling,
-                const std::string& base, const std::function<void(const std::string&, const SimTK::Vec3&, double)>& add) {
+                const std::string& base,
+                const std::function<void(const std::string&, const SimTK::Vec3&, double, const SimTK::Vec3&)>& add) {
   // sphere radius: at most half the hull's smallest bounding-box extent (the box rule's clamp)
   SimTK::Vec3 lo(INFINITY), hi(-INFINITY);
   for (const SimTK::Vec3& p : hull.vertices_O)
@@ -182,9 +183,9 @@ void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, c
 
   struct Fallback {
     std::string name;
-    SimTK::Vec3 p_G;
+    SimTK::Vec3 p_G, n_G;  // centre, facet's outward normal
   };
-  std::vector<std::pair<std::string, SimTK::Vec3>> kept;
+  std::vector<Fallback> kept;
   std::vector<Fallback> fallbacks;
   const std::vector<bool> repeated = repeatedPlanes(hull);
   int plane_id = 0;
@@ -209,9 +210,10 @@ void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, c
       for (int iv = 0; iv < nv; ++iv) {
         const Point2 q{a_c + su[iu], b_c + sv[iv]};
         if (insetDistance(f.poly, q) < rho - kInsetTol_m) continue;
-        kept.emplace_back(base + "/mesh/" + std::to_string(plane) + "_" + std::to_string(n_kept++), at(q));
+        kept.push_back({base + "/mesh/" + std::to_string(plane) + "_" + std::to_string(n_kept++), at(q), SimTK::Vec3(f.n)});
       }
-    if (n_kept == 0) fallbacks.push_back({base + "/mesh/" + std::to_string(plane) + "_0", at(polygonCentroid(f.poly))});
+    if (n_kept == 0)
+      fallbacks.push_back({base + "/mesh/" + std::to_string(plane) + "_0", at(polygonCentroid(f.poly)), SimTK::Vec3(f.n)});
   }
   // thinning: a facet's centroid is dropped when a kept point lies within spacing / 2
   // (kept points hashed in cells of spacing / 2: only the 27 cells around a centroid can hold one)
@@ -222,7 +224,7 @@ void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, c
                                     static_cast<long long>(std::floor(p[2] / cell)) + dz};
   };
   std::map<std::array<long long, 3>, std::vector<SimTK::Vec3>> grid;
-  for (const auto& kp : kept) grid[key(kp.second, 0, 0, 0)].push_back(kp.second);
+  for (const auto& kp : kept) grid[key(kp.p_G, 0, 0, 0)].push_back(kp.p_G);
   for (const Fallback& fb : fallbacks) {
     bool near = false;
     for (int dx = -1; dx <= 1 && !near; ++dx)
@@ -233,10 +235,10 @@ void meshPoints(const ConvexMesh& hull, const std::vector<std::string>& faces, c
           for (const SimTK::Vec3& p : it->second) near = near || (p - fb.p_G).norm() < spacing / 2;
         }
     if (near) continue;
-    kept.emplace_back(fb.name, fb.p_G);
+    kept.push_back(fb);
     grid[key(fb.p_G, 0, 0, 0)].push_back(fb.p_G);
   }
-  for (const auto& [name, p] : kept) add(name, p, r);
+  for (const Fallback& k : kept) add(k.name, k.p_G, r, k.n_G);
 }
 
 }  // namespace
@@ -275,24 +277,25 @@ std::vector<ContactPointSpec> linkContactPoints(const HandDescription& desc, con
   for (size_t k = 0; k < shapes.size(); ++k) {
     const CollisionShape& c = shapes[k];
     const std::string base = link + "/" + std::to_string(k);
-    auto add = [&](const std::string& name, const SimTK::Vec3& p_G, double r) {
+    auto add = [&](const std::string& name, const SimTK::Vec3& p_G, double r, const SimTK::Vec3& n_G) {
       ContactPointSpec p;
       p.name = name;
       p.link = link;
-      // p_L = X_LG p_G
+      // p_L = X_LG p_G, n_L = R_LG n_G
       p.p_L = c.X_LG * p_G;
+      p.n_L = c.X_LG.R() * n_G;
       p.radius_m = r;
       out.push_back(p);
     };
     switch (c.kind) {
       case CollisionShape::Kind::Sphere:
-        add(base + "/sphere", SimTK::Vec3(0), c.radius_m);
+        add(base + "/sphere", SimTK::Vec3(0), c.radius_m, SimTK::Vec3(0));
         break;
       case CollisionShape::Kind::Cylinder: {
         const double R = c.radius_m;
         const int n = count(std::max(0.0, c.length_m - 2 * R), sampling.spacing_m);
         const std::vector<double> z = stations(std::max(0.0, c.length_m / 2 - R), n);
-        for (int i = 0; i < n; ++i) add(base + "/cyl/" + std::to_string(i), SimTK::Vec3(0, 0, z[i]), R);
+        for (int i = 0; i < n; ++i) add(base + "/cyl/" + std::to_string(i), SimTK::Vec3(0, 0, z[i]), R, SimTK::Vec3(0));
         break;
       }
       case CollisionShape::Kind::Box: {
@@ -310,7 +313,9 @@ std::vector<ContactPointSpec> linkContactPoints(const HandDescription& desc, con
               p[ax] = s * (h[ax] - r);
               p[u] = su[i];
               p[v] = sv[j];
-              add(base + "/" + face + "/" + std::to_string(i) + "_" + std::to_string(j), p, r);
+              SimTK::Vec3 n_G(0);
+              n_G[ax] = s;
+              add(base + "/" + face + "/" + std::to_string(i) + "_" + std::to_string(j), p, r, n_G);
             }
           }
         }

@@ -32,7 +32,8 @@ struct LinkContactSampling {
 ConvexMesh linkCollisionHull(const CollisionShape& shape, const std::string& link);
 
 /// Contact points of every collision shape of `link` (names link/<shape>/<face>/<i>_<j>,
-/// link/<shape>/cyl/<i>, link/<shape>/sphere, link/<shape>/mesh/<plane>_<i>).
+/// link/<shape>/cyl/<i>, link/<shape>/sphere, link/<shape>/mesh/<plane>_<i>); box and
+/// mesh points carry their face's outward normal n_L (face point p_L + radius n_L).
 /// Box face grid: n_k = max(1, floor((e_k - 2 r) / spacing) + 1) points evenly over
 /// [-(h_k - r), h_k - r] along each face edge e_k = 2 h_k, centres at depth r below the
 /// face, r = min(radius, h). Cylinder: spheres of radius R at

@@ -53,6 +53,9 @@ class ExperimentRun {
   /// `final_state` is the last state reached, realized to Velocity, or nullptr
   /// when it cannot be evaluated (a run that diverged to NaN).
   virtual void finish(const SimTK::State* final_state, RunResults& out) = 0;
+  /// The run's output folder (set by the runner before finish), for a kind that
+  /// runs nested experiments into its subfolders (kind plan: execute/rank_N).
+  std::string output_dir;
 };
 
 class ExperimentKind {

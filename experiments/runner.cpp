@@ -231,6 +231,7 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
     last = nullptr;
   }
   RunResults res;
+  run->output_dir = dir.string();
   run->finish(last, res);
   if (cfg.integrator.check_accuracy && out.ok) res.meta["accuracy_check"] = accuracyCheck(cfg, q_samples, out);
   out.metrics = res.metrics;

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, and reproduces the Barrett paper:
 # the three paper configs and the stiffness sweep, then the GraspIt! mug grasp and
-# its sweep over offset and friction; CSV + PNG figures in one folder.
+# its sweep over offset and friction, then the planned mug grasps; CSV + PNG
+# figures in one folder.
 # Usage: bash scripts/main_job.sh [OUT_DIR]   (default: out/)
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -23,4 +24,7 @@ $py plots/sweep_figures.py "$out/stiffness_sweep" --out "$out/figures"
 ./build/handsim run "$cfg/barrett_grasp_cylinder.yaml" --out "$out/mug_grasp" --plot
 ./build/handsim sweep "$cfg/grasp_sweep.yaml" --out "$out/grasp_sweep"
 $py plots/sweep_figures.py "$out/grasp_sweep" --out "$out/figures"
-echo "main job: CSV in $out/paper_*/, $out/stiffness_sweep/, $out/mug_grasp/, $out/grasp_sweep/; figures in $out/figures/"
+# kind plan: grasps of the mug found by simulated annealing, the top 3 run in the dynamics
+./build/handsim run "$cfg/barrett_plan_mug.yaml" --out "$out/mug_plan" --plot
+cp "$out/mug_plan/plan_energy.png" "$out/mug_plan/plan_grasps.png" "$out/figures/"
+echo "main job: CSV in $out/paper_*/, $out/stiffness_sweep/, $out/mug_grasp/, $out/grasp_sweep/, $out/mug_plan/; figures in $out/figures/"

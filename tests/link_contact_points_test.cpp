@@ -41,6 +41,9 @@ TEST(LinkContactPoints, BoxFaceSpheresAreTangentToTheFace) {
     const SimTK::Vec3 p_G = ~box.X_LG * p.p_L;
     // sphere top = face: z_G + r = h_z
     EXPECT_NEAR(p_G[2] + p.radius_m, h[2], kGeomTol) << p.name;
+    // its face normal is the box's +z, and the face point p_L + r n_L lies on the face
+    EXPECT_LE((p.n_L - box.X_LG.R() * SimTK::Vec3(0, 0, 1)).norm(), kGeomTol) << p.name;
+    EXPECT_NEAR((~box.X_LG * (p.p_L + p.radius_m * p.n_L))[2], h[2], kGeomTol) << p.name;
     EXPECT_LE(std::abs(p_G[0]), h[0] - p.radius_m + kGeomTol);
     EXPECT_LE(std::abs(p_G[1]), h[1] - p.radius_m + kGeomTol);
     EXPECT_EQ(p.link, "f1_link2");
@@ -56,6 +59,7 @@ TEST(LinkContactPoints, CylinderIsSweptBySpheresOfItsRadius) {
   ASSERT_EQ(pts.size(), 5u);
   for (const auto& p : pts) {
     EXPECT_DOUBLE_EQ(p.radius_m, 0.005);
+    EXPECT_EQ(p.n_L, SimTK::Vec3(0));  // no face
     EXPECT_NEAR(p.p_L[1], 0, kGeomTol);
     EXPECT_NEAR(p.p_L[2], 0, kGeomTol);
   }
@@ -188,11 +192,16 @@ void expectSamePoints(const std::vector<ContactPointSpec>& got, const std::vecto
   for (const auto& e : expected) {
     size_t best = got.size();
     double best_m = INFINITY;
-    for (size_t k = 0; k < got.size(); ++k)
-      if (!used[k] && (got[k].p_L - e.p_L).norm() < best_m) best_m = (got[k].p_L - e.p_L).norm(), best = k;
+    // nearest in position and face normal (adjacent faces' corner spheres share a centre)
+    for (size_t k = 0; k < got.size(); ++k) {
+      const double d = (got[k].p_L - e.p_L).norm() + (got[k].n_L - e.n_L).norm();
+      if (!used[k] && d < best_m) best_m = d, best = k;
+    }
     ASSERT_LT(best, got.size()) << what;
     EXPECT_LE(best_m, kGeomTol) << what << ": box point " << e.name << " has no mesh twin";
     EXPECT_DOUBLE_EQ(got[best].radius_m, e.radius_m) << what << " " << e.name;
+    // the hull facet's normal (Qhull) is the box face's axis
+    EXPECT_LE((got[best].n_L - e.n_L).norm(), kGeomTol) << what << " " << e.name;
     used[best] = true;
   }
 }

@@ -2,11 +2,16 @@
 // another seed another search; the shipped configs find force-closure grasps
 // of the mug (BarrettHand) and of the non-convex handset (parallel-jaw
 // gripper), and the best grasp, rebuilt here from grasps.csv, does not
-// interpenetrate the object and touches it where grasps.csv says; bad
-// eigengrasps are refused naming the key.
+// interpenetrate the object or itself and touches it where grasps.csv says; bad
+// eigengrasps, search spaces, objects and execute configs are refused naming the
+// key; the top grasps run in the dynamics at the planned pose (kind grasp), the
+// best one is held, and a frictionless execution is flagged as not held.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <functional>
 #include <map>
 
 #include "contact/contact_object.h"
@@ -21,7 +26,7 @@ using namespace handsim;
 
 namespace {
 
-constexpr double kLegalDepth_m = 1e-4;  // the kind's legality tolerance
+constexpr double kLegalDepth_m = 0;     // the kind's legality tolerance: a point strictly inside is illegal
 constexpr double kContact_m = 1e-3;     // the kind's contact distance
 
 YAML::Node shipped(const std::string& file) { return readConfigYaml(test::shippedConfig(file)); }
@@ -93,6 +98,26 @@ void checkBestGraspIsLegal(const std::string& file, const std::string& out) {
     for (const SimTK::Vec3& p : pointsInO(l.name, {"all"})) deepest_m = std::min(deepest_m, surfaceQuery(obj, p).signed_distance_m);
   }
   EXPECT_GE(deepest_m, -kLegalDepth_m - r_m) << file;
+  // no point of a finger's boxes inside another finger's box (fingers: the link
+  // name's prefix up to '_'; the palm is not a finger)
+  auto finger = [](const std::string& link) { return link.substr(0, link.find('_')); };
+  int inside = 0;
+  for (const auto& la : desc->links)
+    for (const auto& lb : desc->links) {
+      if (la.collisions.empty() || finger(la.name) == finger(lb.name) || la.name == "palm" || lb.name == "palm") continue;
+      for (const CollisionShape& c : lb.collisions) {
+        if (c.kind != CollisionShape::Kind::Box) continue;
+        const LinkInfo& li = model.link(lb.name);
+        const SimTK::Transform X_OG = X_OH * model.matter().getMobilizedBody(li.mobod).getBodyTransform(s) * li.X_BL * c.X_LG;
+        for (const SimTK::Vec3& p_O : pointsInO(la.name, {"all"})) {
+          const SimTK::Vec3 p_G = ~X_OG * p_O;
+          bool in = true;
+          for (int i = 0; i < 3; ++i) in = in && std::abs(p_G[i]) < c.box_size_m[i] / 2 - kLegalDepth_m - r_m;
+          inside += in ? 1 : 0;
+        }
+      }
+    }
+  EXPECT_EQ(inside, 0) << file << ": link points inside another finger's box";
   int surely = 0, maybe = 0;
   for (const std::string& l : cfg.contact_points.links)
     for (const SimTK::Vec3& p : pointsInO(l, cfg.contact_points.faces)) {
@@ -107,17 +132,39 @@ void checkBestGraspIsLegal(const std::string& file, const std::string& out) {
               touching, deepest_m);
 }
 
+// The executed run's hand pose in the object frame, X_OH = X_WO^-1 X_WH from its
+// config.yaml (object position, roll-pitch-yaw; hand base), equals the planned
+// row's (t, R(u(θ, φ), α)), backed off by executed_retreat_m along -z_H, to round-off.
+void checkExecutedPose(const std::string& dir, const std::map<std::string, std::string>& r) {
+  const Config ec = loadConfig(dir + "/config.yaml");
+  auto num = [&](const std::string& c) { return std::stod(r.at(c)); };
+  const SimTK::Vec3 u(std::sin(num("axis_theta_rad")) * std::cos(num("axis_phi_rad")),
+                      std::sin(num("axis_theta_rad")) * std::sin(num("axis_phi_rad")), std::cos(num("axis_theta_rad")));
+  const SimTK::Transform X_OH_planned =
+      SimTK::Transform(SimTK::Rotation(num("angle_rad"), SimTK::UnitVec3(u)), SimTK::Vec3(num("tx_m"), num("ty_m"), num("tz_m"))) *
+      SimTK::Transform(SimTK::Vec3(0, 0, -num("executed_retreat_m")));
+  const SimTK::Transform X_WO = toContactObjectSpec(ec.objects[0]).X_WO;
+  const SimTK::Transform X_WH = modelOptions(ec.hand).X_WRoot;
+  const SimTK::Transform X_OH = ~X_WO * X_WH;
+  // grasps.csv holds 17 significant digits; the pose passes through degrees and mm
+  constexpr double kTol = 1e-9;
+  EXPECT_LT((X_OH.p() - X_OH_planned.p()).norm(), kTol) << dir;
+  EXPECT_LT((X_OH.R().asMat33() - X_OH_planned.R().asMat33()).norm(), kTol) << dir;
+}
+
 }  // namespace
 
 TEST(PlanKind, SameSeedSameFilesOtherSeedOtherSearch) {
   YAML::Node root = shipped("barrett_plan_mug.yaml");
   root["plan"]["steps"] = 300;
   root["plan"]["restarts"] = 2;
+  root["plan"]["execute"]["grasps"] = 1;
   const std::string a = test::freshDir("a"), b = test::freshDir("b"), c = test::freshDir("c");
   ASSERT_TRUE(run(root, "barrett_plan_mug.yaml", a).ok);
   ASSERT_TRUE(run(root, "barrett_plan_mug.yaml", b).ok);
   root["plan"]["seed"] = 7;
   ASSERT_TRUE(run(root, "barrett_plan_mug.yaml", c).ok);
+  EXPECT_EQ(test::slurp(a + "/execute/rank_1/trajectory.csv"), test::slurp(b + "/execute/rank_1/trajectory.csv"));
   for (const char* f : {"grasps.csv", "plan.csv"}) {
     EXPECT_EQ(test::slurp(a + "/" + f), test::slurp(b + "/" + f)) << f;
     EXPECT_NE(test::slurp(a + "/" + f), test::slurp(c + "/" + f)) << f;
@@ -137,7 +184,50 @@ TEST(PlanKind, ShippedConfigsFindForceClosureGraspsOfTheMugAndTheHandset) {
     ASSERT_FALSE(rows.empty());
     EXPECT_EQ(rows.front().at("force_closure"), "1") << file;
     checkBestGraspIsLegal(file, out);
+    // the dynamics holds the best planned grasp, run at the planned pose
+    EXPECT_EQ(oc.metric("executed_grasps"), 3) << file;
+    EXPECT_EQ(rows.front().at("executed_status"), "ok") << file;
+    EXPECT_EQ(rows.front().at("held"), "1") << file;
+    EXPECT_GT(oc.metric("best_executed_epsilon"), 0) << file;
+    checkExecutedPose(out + "/execute/rank_1", rows.front());
+    std::printf("%s: rank 1 planned eps %s (%s contacts), executed eps %s (%s contacts)\n", file,
+                rows.front().at("epsilon").c_str(), rows.front().at("num_contacts").c_str(),
+                rows.front().at("executed_epsilon").c_str(), rows.front().at("executed_contacts").c_str());
   }
+}
+
+TEST(PlanKind, AFrictionlessExecutionOfAMugGraspIsFlaggedNotHeld) {
+  // a frictionless grasp of a cylinder is never force closure: every normal
+  // meets the axis, so no contact resists a torque about it
+  YAML::Node exec = readConfigYaml(test::shippedConfig("barrett_grasp_cylinder.yaml"));
+  exec["hand"]["urdf"] = test::urdf("barrett_bh8.urdf");
+  exec["grasp"]["friction"] = "object";
+  const std::string dir = test::freshDir("frictionless");
+  YAML::Emitter em;
+  em << exec;
+  const std::string exec_file = test::writeText(dir + "/exec.yaml", em.c_str());
+  YAML::Node root = shipped("barrett_plan_mug.yaml");
+  root["plan"]["steps"] = 300;
+  root["plan"]["restarts"] = 1;
+  root["plan"]["mu"] = 1.0;          // the plan's virtual contacts
+  root["objects"][0]["mu"] = 0.0;    // the execution (grasp.friction: object)
+  root["plan"]["execute"]["grasps"] = 1;
+  root["plan"]["execute"]["config"] = exec_file;
+  const RunOutcome oc = run(root, "barrett_plan_mug.yaml", dir + "/plan");
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  const auto rows = csvRows(dir + "/plan/grasps.csv");
+  ASSERT_FALSE(rows.empty());
+  EXPECT_EQ(rows.front().at("executed_status"), "ok");
+  EXPECT_EQ(rows.front().at("executed_force_closure"), "0");
+  EXPECT_EQ(rows.front().at("held"), "0");
+  EXPECT_EQ(oc.metric("held_grasps"), 0);
+  EXPECT_NE(oc.verdict.find("holds 0 of the top 1"), std::string::npos) << oc.verdict;
+  EXPECT_EQ(rows.at(1).at("executed_status"), "not_executed");
+  // the figures script reads this folder, and names a missing one
+  const std::string py = "/usr/bin/python3 " + std::string(HANDSIM_SOURCE_DIR) + "/plots/plan_figures.py ";
+  ASSERT_EQ(std::system((py + dir + "/plan > /dev/null").c_str()), 0);
+  for (const char* f : {"plan_energy.png", "plan_grasps.png"}) EXPECT_TRUE(std::filesystem::exists(dir + "/plan/" + f)) << f;
+  EXPECT_NE(std::system((py + dir + "/no_such_plan 2> /dev/null").c_str()), 0);
 }
 
 TEST(PlanKind, BadEigengraspsAreRefusedNamingTheKey) {
@@ -156,5 +246,58 @@ TEST(PlanKind, BadEigengraspsAreRefusedNamingTheKey) {
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("plan.eigengrasps.1.lo"), std::string::npos) << e.what();
+  }
+}
+
+namespace {
+
+// The ConfigError of running `root`, or "" when it ran.
+std::string refusal(const YAML::Node& root) {
+  try {
+    run(root, "barrett_plan_mug.yaml", test::freshDir("refused"));
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+}  // namespace
+
+TEST(PlanKind, BadSearchSpaceObjectsAndExecuteConfigsAreRefusedNamingTheKey) {
+  struct Case {
+    const char* what;
+    std::function<void(YAML::Node&)> edit;
+    const char* key;
+  };
+  const std::string grasp_cfg = test::shippedConfig("barrett_grasp_cylinder.yaml");
+  const std::string traj_cfg = test::shippedConfig("barrett_paper_joint.yaml");
+  const std::string gripper_cfg = test::shippedConfig("gripper_grasp_phone.yaml");
+  const std::vector<Case> cases{
+      {"lo above hi", [](YAML::Node& r) { r["plan"]["position_lo_mm"][1] = 200; }, "plan.position_lo_mm"},
+      {"no eigengrasp", [](YAML::Node& r) { r["plan"]["eigengrasps"] = YAML::Load("[]"); }, "plan.eigengrasps"},
+      {"a half space", [](YAML::Node& r) { r["objects"][0] = YAML::Load("{name: wall, shape: half_space, normal: [1, 0, 0]}"); },
+       "objects.0.shape"},
+      {"two objects",
+       [](YAML::Node& r) {
+         YAML::Node o = YAML::Clone(r["objects"][0]);
+         o["name"] = "second_mug";
+         r["objects"].push_back(o);
+       },
+       "objects: kind plan: exactly one object"},
+      {"an unknown link", [](YAML::Node& r) { r["contact_points"]["links"] = YAML::Load("[no_such_link]"); },
+       "contact_points: contact points: no link 'no_such_link'"},
+      {"execute without config", [](YAML::Node& r) { r["plan"]["execute"] = YAML::Load("{grasps: 2}"); }, "plan.execute.config"},
+      {"execute a trajectory config", [&](YAML::Node& r) { r["plan"]["execute"]["config"] = traj_cfg; }, "plan.execute.config"},
+      {"execute another hand", [&](YAML::Node& r) { r["plan"]["execute"]["config"] = gripper_cfg; }, "plan.execute.config"},
+      {"execute a missing file", [&](YAML::Node& r) { r["plan"]["execute"]["config"] = grasp_cfg + ".missing"; },
+       "plan.execute.config"},
+  };
+  for (const Case& c : cases) {
+    YAML::Node root = shipped("barrett_plan_mug.yaml");
+    root["plan"]["steps"] = 10;
+    c.edit(root);
+    const std::string msg = refusal(root);
+    EXPECT_NE(msg.find(c.key), std::string::npos) << c.what << ": " << msg;
+    std::printf("%s: %s\n", c.what, msg.c_str());
   }
 }

@@ -8,7 +8,10 @@
 # lies inside the mug is illegal. The best distinct states are closed to
 # contact kinematically and ranked by epsilon and volume (grasps.csv); plan.csv
 # has the energy and temperature per step. Same seed, same files.
-# Not yet: executing the planned grasps in the dynamics (kind grasp).
+# The top 3 grasps are then executed in the dynamics: the auto-grasp of
+# barrett_grasp_cylinder.yaml closes the hand from each planned pre-grasp on
+# this mug (execute/rank_N, one kind grasp run each); grasps.csv reports the
+# planned and the executed epsilon and whether the dynamics holds the grasp.
 # Run: handsim run experiments/configs/barrett_plan_mug.yaml
 kind: plan
 hand:
@@ -23,6 +26,9 @@ objects:
     length_mm: 120
     material: glass
     mu: 1.0                       # rubber-glass (the GraspIt! table)
+    stiffness_N_per_m: 20000      # the dynamics of plan.execute (as barrett_grasp_cylinder.yaml)
+    damping_N_s_per_m: 20
+    fixed: true
 contact_points:                   # virtual contacts: the inner (+z) faces of the finger links
   links: [f1_link2, f1_link3, f2_link2, f2_link3, f3_link2, f3_link3]
   spacing_mm: 25
@@ -52,3 +58,6 @@ plan:
       lo: 0
       hi: 2.4
   energy: potential_quality       # potential_quality | contact
+  execute:                        # the top grasps in the dynamics (kind grasp)
+    grasps: 3
+    config: barrett_grasp_cylinder.yaml   # its hand base, contact points, auto-grasp, integrator

@@ -3,7 +3,8 @@
 # search state is the gripper frame's pose in the handset's frame and one
 # eigengrasp (the jaw opening); virtual contacts on both plates' inner faces;
 # a state with any sampled point of a link inside the handset is illegal.
-# See barrett_plan_mug.yaml for what the files hold.
+# The top 3 grasps are executed in the dynamics with the auto-grasp of
+# gripper_grasp_phone.yaml. See barrett_plan_mug.yaml for what the files hold.
 # Run: handsim run experiments/configs/gripper_plan_phone.yaml
 kind: plan
 hand:
@@ -25,6 +26,9 @@ objects:
         size_mm: [50, 50, 30]
     material: plastic
     mu: 1.0                       # rubber-plastic (the GraspIt! table)
+    stiffness_N_per_m: 5000       # the dynamics of plan.execute (as gripper_grasp_phone.yaml)
+    damping_N_s_per_m: 10
+    fixed: true
 contact_points:
   links: [left_plate, right_plate]
   spacing_mm: 15
@@ -34,7 +38,7 @@ duration_s: 0.001                 # no dynamics: the plan is computed once
 sample_interval_s: 0.001
 plan:
   seed: 1
-  steps: 3000
+  steps: 8000                     # per restart: 4 x 8000 = 32000 (GraspIt!: 70000 per plan)
   restarts: 4
   keep_best: 20
   distinct_distance: 0.2
@@ -50,3 +54,6 @@ plan:
       lo: 0
       hi: 0.045
   energy: potential_quality
+  execute:                        # the top grasps in the dynamics (kind grasp)
+    grasps: 3
+    config: gripper_grasp_phone.yaml

@@ -147,4 +147,8 @@ std::vector<ContactPointSpec> sampledContactPoints(const Config& cfg, const Hand
   return points;
 }
 
+nlohmann::ordered_json numberOrNull(double v) {
+  return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
+}
+
 }  // namespace handsim

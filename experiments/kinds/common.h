@@ -4,6 +4,7 @@
 // initial joint state of initial, and ConfigError helpers naming the key.
 #pragma once
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -55,6 +56,9 @@ std::vector<ContactPointSpec> sampledContactPoints(const Config& cfg, const Hand
 
 /// Names of the actuated joints, in actuated order.
 std::vector<std::string> actuatedNames(const HandModel& model);
+
+/// A metric value: the number, or null when it is not finite (JSON has no NaN).
+nlohmann::ordered_json numberOrNull(double v);
 
 /// rad as "12.345678°".
 std::string degText(double rad);

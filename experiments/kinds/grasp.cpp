@@ -355,7 +355,6 @@ ordered_json polytopeJson(const Polytope3& p, const std::string& what, const Eig
   return j;
 }
 
-ordered_json numberOrNull(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 // auto-grasp times: < 0 means "never happened"
 ordered_json timeOrNull(double t_s) { return t_s >= 0 && std::isfinite(t_s) ? ordered_json(t_s) : ordered_json(nullptr); }
 

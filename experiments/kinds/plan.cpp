@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <limits>
 #include <optional>
 #include <tuple>
@@ -12,6 +13,7 @@
 #include "experiments/config_schema.h"
 #include "experiments/experiment.h"
 #include "experiments/kinds/common.h"
+#include "experiments/runner.h"
 
 using nlohmann::ordered_json;
 
@@ -26,10 +28,10 @@ constexpr double kCloseStep_rad = 0.25 * kDeg;
 constexpr double kCloseStep_m = 0.25e-3;
 constexpr double kTouch_m = 0.5e-3;
 constexpr double kContact_m = 1e-3;
-// legality: a link's sampled point deeper than this inside the object is an interpenetration
-constexpr double kLegalDepth_m = 1e-4;
+// legality: a link's sampled point deeper than this inside the object or another link's box is an
+// interpenetration (0: any depth; the dynamics refuses a pre-grasp with a contact point inside)
+constexpr double kLegalDepth_m = 0;
 
-ordered_json numberOrNull(double v) { return std::isfinite(v) ? ordered_json(v) : ordered_json(nullptr); }
 
 int linkIndex(const HandModel& model, const std::string& name) {
   for (size_t i = 0; i < model.links().size(); ++i)
@@ -43,6 +45,11 @@ struct EigengraspConfig {
   double lo = -1, hi = 1;                   ///< amplitude bounds
 };
 
+struct ExecuteConfig {
+  long grasps = 0;      ///< the top-ranked planned grasps run in the dynamics (kind grasp)
+  std::string config;   ///< a kind grasp config: its hand base, contact points, auto-grasp, integrator
+};
+
 struct PlanConfig : KindConfig {
   long seed = 1, steps = 70000, restarts = 1, keep_best = 20;
   double distinct_distance = 0.2;
@@ -53,9 +60,12 @@ struct PlanConfig : KindConfig {
   std::optional<double> mu;                 ///< virtual contacts' friction (default objects.0.mu)
   long cone_edges = kDefaultConeEdges;
   std::string energy = "potential_quality"; ///< potential_quality | contact
+  ExecuteConfig execute;
 };
 
 Section<PlanConfig> planSection() {
+  Section<ExecuteConfig> x;
+  x.integer("grasps", &ExecuteConfig::grasps, 0, 0).file("config", &ExecuteConfig::config, false);
   Section<EigengraspConfig> e;
   e.text("name", &EigengraspConfig::name)
       .numberMap("direction", &EigengraspConfig::direction)
@@ -76,7 +86,8 @@ Section<PlanConfig> planSection() {
       .list("eigengrasps", &PlanConfig::eigengrasps, e)
       .optNum("mu", &PlanConfig::mu, Check::NonNegative)
       .integer("cone_edges", &PlanConfig::cone_edges, kDefaultConeEdges, 3)
-      .choice("energy", &PlanConfig::energy, "potential_quality", {"potential_quality", "contact"});
+      .choice("energy", &PlanConfig::energy, "potential_quality", {"potential_quality", "contact"})
+      .sub("execute", &PlanConfig::execute, x);
   return s;
 }
 
@@ -87,8 +98,8 @@ struct FacePoint {
   SimTK::UnitVec3 n_L{0, 0, 1};
 };
 
-// The box-face contact points of `links` (linkContactPoints names them
-// link/<shape>/<face>/<i>_<j>): each sphere centre moved out to the face.
+// The face points of `links`: linkContactPoints' spheres on box faces and mesh
+// facets, each moved out to its face along the face's outward normal n_L.
 std::vector<FacePoint> facePoints(const Config& cfg, const HandDescription& desc, const HandModel& model,
                                   const std::vector<std::string>& links, const std::vector<std::string>& faces,
                                   bool skip_other_shapes) {
@@ -104,27 +115,57 @@ std::vector<FacePoint> facePoints(const Config& cfg, const HandDescription& desc
     } catch (const std::invalid_argument& e) {
       configFail(cfg, "contact_points", e.what());
     }
-    const LinkSpec& spec = desc.links[desc.findLink(l)];
     for (const ContactPointSpec& p : pts) {
-      // link/<shape>/<face>/...: the face is the third field
-      const size_t a = p.name.find('/'), b = p.name.find('/', a + 1), c = p.name.find('/', b + 1);
-      const std::string face = c == std::string::npos ? "" : p.name.substr(b + 1, c - b - 1);
-      const int shape = std::atoi(p.name.substr(a + 1, b - a - 1).c_str());
-      if (face.size() != 2 || (face[0] != '+' && face[0] != '-')) {
+      // spheres and cylinders have no face normal
+      if (p.n_L.norm() == 0) {
         if (skip_other_shapes) continue;
-        configFail(cfg, "contact_points.links", "kind plan: virtual contacts need box faces; link '" + l +
+        configFail(cfg, "contact_points.links", "kind plan: virtual contacts need box faces or mesh facets; link '" + l +
                                                     "' has point '" + p.name + "'");
       }
-      SimTK::Vec3 axis(0);
-      axis[face[1] - 'x'] = face[0] == '+' ? 1 : -1;
       FacePoint fp;
       fp.link = linkIndex(model, l);
-      fp.n_L = SimTK::UnitVec3(spec.collisions[shape].X_LG.R() * axis);
-      fp.p_L = p.p_L + p.radius_m * SimTK::Vec3(fp.n_L);
+      fp.n_L = SimTK::UnitVec3(p.n_L);
+      fp.p_L = p.p_L + p.radius_m * p.n_L;
       out.push_back(fp);
     }
   }
   return out;
+}
+
+// A link's collision box: its pose X_LG in the link frame and half edge lengths.
+struct LinkBox {
+  int link = -1;  // index into model.links()
+  SimTK::Transform X_LG;
+  SimTK::Vec3 half_m{0};
+};
+
+// Every box of the hand, and for each link the boxes its points must stay out of:
+// those of links two or more moving joints away (GraspIt! lets a link overlap its
+// neighbours across one joint; links welded by fixed joints count as one).
+void handBoxes(const HandDescription& desc, const HandModel& model, std::vector<LinkBox>& boxes,
+               std::vector<std::vector<int>>& checked_boxes) {
+  const int n = static_cast<int>(model.links().size());
+  // each link's parent link and the moving joints from the root to it
+  std::vector<int> parent(n, -1), moving_depth(n, 0);
+  for (const JointSpec& j : desc.joints) {  // parents before children
+    const int c = linkIndex(model, j.child), p = linkIndex(model, j.parent);
+    parent[c] = p;
+    moving_depth[c] = moving_depth[p] + (j.type == JointType::Fixed ? 0 : 1);
+  }
+  auto movingJointsBetween = [&](int a, int b) {
+    std::vector<int> up_a;  // a and its ancestors
+    for (int x = a; x >= 0; x = parent[x]) up_a.push_back(x);
+    int common = b;         // the deepest common ancestor
+    while (std::find(up_a.begin(), up_a.end(), common) == up_a.end()) common = parent[common];
+    return moving_depth[a] + moving_depth[b] - 2 * moving_depth[common];
+  };
+  for (const LinkSpec& l : desc.links)
+    for (const CollisionShape& c : l.collisions)
+      if (c.kind == CollisionShape::Kind::Box) boxes.push_back({linkIndex(model, l.name), c.X_LG, c.box_size_m / 2});
+  checked_boxes.assign(n, {});
+  for (int a = 0; a < n; ++a)
+    for (size_t k = 0; k < boxes.size(); ++k)
+      if (movingJointsBetween(a, boxes[k].link) >= 2) checked_boxes[a].push_back(static_cast<int>(k));
 }
 
 // Search state x = (tx, ty, tz, θ, φ, α, a_1 ... a_k): the hand frame H in the
@@ -142,11 +183,17 @@ struct PlanRun : ExperimentRun {
   Eigen::Vector3d p_OCog{0, 0, 0};
   double max_radius_m = 0, mu = 0.5;
   std::vector<FacePoint> virtual_points, legality_points;
+  std::vector<LinkBox> boxes;
+  std::vector<std::vector<int>> checked_boxes;  // per link: the boxes its points must stay out of
   std::vector<std::vector<int>> joints_before_link;
   SimTK::Vector q_base;                 // actuated q at zero amplitude (initial.q_deg)
   std::vector<SimTK::Vector> directions;  // per eigengrasp, over the actuated joints
   SearchSpace space;
   long evaluations = 0, illegal = 0;
+  const Config* cfg = nullptr;
+  YAML::Node execute_tree;              // plan.execute.config as read
+  SimTK::Transform X_WH_execute;        // its hand base pose
+  std::vector<ContactPointSpec> execute_points;  // its contact points
 
   const HandModel& model() const override { return *plant; }
   SimTK::State& state() override { return s0; }
@@ -181,9 +228,24 @@ struct PlanRun : ExperimentRun {
     setActuatedQ(*plant, scratch, q);
     plant->system().realize(scratch, SimTK::Stage::Position);
   }
+  // no link point inside another link's box (farther than one moving joint) or the object
   bool legal(const SimTK::Transform& X_OH) const {
-    for (const VirtualContact& v : inObject(legality_points, X_OH))
-      if (surfaceQuery(object, v.p_O).signed_distance_m < -kLegalDepth_m) return false;
+    std::vector<SimTK::Transform> X_HG(boxes.size());
+    for (size_t k = 0; k < boxes.size(); ++k) {
+      const LinkInfo& li = plant->links()[boxes[k].link];
+      X_HG[k] = plant->matter().getMobilizedBody(li.mobod).getBodyTransform(scratch) * li.X_BL * boxes[k].X_LG;
+    }
+    const std::vector<VirtualContact> in_H = inObject(legality_points, SimTK::Transform());
+    for (size_t i = 0; i < in_H.size(); ++i)
+      for (int k : checked_boxes[legality_points[i].link]) {
+        const SimTK::Vec3 p_G = ~X_HG[k] * in_H[i].p_O;
+        const SimTK::Vec3& h = boxes[k].half_m;
+        if (std::abs(p_G[0]) < h[0] - kLegalDepth_m && std::abs(p_G[1]) < h[1] - kLegalDepth_m &&
+            std::abs(p_G[2]) < h[2] - kLegalDepth_m)
+          return false;
+      }
+    for (const VirtualContact& v : in_H)
+      if (surfaceQuery(object, X_OH * v.p_O).signed_distance_m < -kLegalDepth_m) return false;
     return true;
   }
   double energyOf(const std::vector<double>& x);
@@ -230,6 +292,27 @@ void buildSearchSpace(const Config& cfg, PlanRun& run) {
   if (pc.eigengrasps.empty()) configFail(cfg, "plan.eigengrasps", "give at least one (e.g. a closing direction)");
 }
 
+// plan.execute: a kind grasp config of the same hand, read and checked before anything runs.
+void checkExecuteConfig(const Config& cfg, PlanRun& run) {
+  run.cfg = &cfg;
+  const ExecuteConfig& x = run.pc->execute;
+  if (x.grasps == 0) return;
+  if (x.config.empty()) configFail(cfg, "plan.execute.config", "required when plan.execute.grasps > 0: a kind grasp config");
+  Config ec;
+  try {
+    ec = loadConfig(x.config);
+  } catch (const ConfigError& e) {
+    configFail(cfg, "plan.execute.config", std::string("cannot use it: ") + e.what());
+  }
+  if (ec.kind != "grasp") configFail(cfg, "plan.execute.config", x.config + " is kind '" + ec.kind + "', expected kind grasp");
+  namespace fs = std::filesystem;
+  if (fs::weakly_canonical(ec.hand.urdf) != fs::weakly_canonical(cfg.hand.urdf))
+    configFail(cfg, "plan.execute.config", x.config + ": its hand.urdf " + ec.hand.urdf + " is not this plan's " + cfg.hand.urdf);
+  run.execute_tree = readConfigYaml(x.config);
+  run.X_WH_execute = modelOptions(ec.hand).X_WRoot;
+  run.execute_points = sampledContactPoints(ec, *handDescription(ec), [](const std::string&) { return -1.0; });
+}
+
 std::unique_ptr<PlanRun> buildRun(const Config& cfg) {
   auto run = std::make_unique<PlanRun>();
   run->pc = &cfg.ownAs<PlanConfig>();
@@ -251,6 +334,7 @@ std::unique_ptr<PlanRun> buildRun(const Config& cfg) {
   if (links.empty()) links = all;
   run->virtual_points = facePoints(cfg, *desc, model, links, cfg.contact_points.faces, false);
   run->legality_points = facePoints(cfg, *desc, model, all, {"all"}, true);
+  handBoxes(*desc, model, run->boxes, run->checked_boxes);
   model.finalize();
   run->s0 = model.makeState();
   SimTK::Vector u0;
@@ -260,6 +344,7 @@ std::unique_ptr<PlanRun> buildRun(const Config& cfg) {
   run->scratch = run->s0;
   run->joints_before_link = jointsBeforeLinks(model);
   buildSearchSpace(cfg, *run);
+  checkExecuteConfig(cfg, *run);
   return run;
 }
 
@@ -289,15 +374,18 @@ ClosedGrasp closeHand(PlanRun& run, const std::vector<double>& x) {
     for (size_t k = 0; k < model.joints().size(); ++k)
       if (model.joints()[k].coupled && model.joints()[k].leader == j) driven[a].push_back(static_cast<int>(k));
   }
-  auto touching = [&](int a) {  // a virtual contact on a link after a joint that a drives is at the object
-    const std::vector<VirtualContact> vc = run.inObject(run.virtual_points, X_OH);
-    for (size_t i = 0; i < vc.size(); ++i) {
-      const auto& path = run.joints_before_link[run.virtual_points[i].link];
-      if (std::none_of(driven[a].begin(), driven[a].end(),
-                       [&](int j) { return std::find(path.begin(), path.end(), j) != path.end(); }))
-        continue;
-      if (surfaceQuery(run.object, vc[i].p_O).signed_distance_m <= kTouch_m) return true;
+  // the virtual contacts on links after a joint that a drives
+  std::vector<std::vector<FacePoint>> points_of(g.q.size());
+  for (int a = 0; a < g.q.size(); ++a)
+    for (const FacePoint& f : run.virtual_points) {
+      const auto& path = run.joints_before_link[f.link];
+      if (std::any_of(driven[a].begin(), driven[a].end(),
+                      [&](int j) { return std::find(path.begin(), path.end(), j) != path.end(); }))
+        points_of[a].push_back(f);
     }
+  auto touching = [&](int a) {  // one of them is at the object
+    for (const VirtualContact& v : run.inObject(points_of[a], X_OH))
+      if (surfaceQuery(run.object, v.p_O).signed_distance_m <= kTouch_m) return true;
     return false;
   };
   for (int it = 0; it < 4000 && std::any_of(moving.begin(), moving.end(), [](bool m) { return m; }); ++it) {
@@ -330,76 +418,197 @@ ClosedGrasp closeHand(PlanRun& run, const std::vector<double>& x) {
   return g;
 }
 
-void PlanRun::finish(const SimTK::State*, RunResults& out) {
-  // the search starts at the middle of every variable's range
+// A planned grasp run in the dynamics (kind grasp): its outcome, or why it could not run.
+struct Execution {
+  std::string status = "not_executed", reason;  // ok | failed | not_run (the config was refused) | not_executed
+  double epsilon = NAN, contacts = NAN;
+  double retreat_m = 0;  // the pre-grasp backed off along -z_H (clearPreGrasp)
+  bool force_closure = false;
+  bool held() const { return status == "ok" && force_closure; }
+};
+
+// The deepest start penetration of the execute config's contact spheres at
+// posture q and hand pose X_OH: max over spheres of r - sd(centre), m.
+double startPenetration_m(PlanRun& run, const SimTK::Vector& q, const SimTK::Transform& X_OH) {
+  run.setPosture(q);
+  double deepest_m = -INFINITY;
+  for (const ContactPointSpec& p : run.execute_points) {
+    const LinkInfo& li = run.plant->link(p.link);
+    const SimTK::Transform X_HL = run.plant->matter().getMobilizedBody(li.mobod).getBodyTransform(run.scratch) * li.X_BL;
+    deepest_m = std::max(deepest_m, p.radius_m - surfaceQuery(run.object, X_OH * (X_HL * p.p_L)).signed_distance_m);
+  }
+  return deepest_m;
+}
+
+// The legality test samples the links more coarsely than the execute config's
+// contact points: a pre-grasp where one of those starts inside the object is
+// backed off along -z_H (the approach direction), to at most kMaxRetreat_m.
+constexpr double kMaxRetreat_m = 5e-3, kRetreatMargin_m = 1e-4;
+SimTK::Transform clearPreGrasp(PlanRun& run, const SimTK::Vector& q, SimTK::Transform X_OH, double& retreat_m) {
+  retreat_m = 0;
+  for (double d = startPenetration_m(run, q, X_OH); d > 0 && retreat_m < kMaxRetreat_m; d = startPenetration_m(run, q, X_OH)) {
+    const double step = std::min(d + kRetreatMargin_m, kMaxRetreat_m - retreat_m);
+    X_OH = X_OH * SimTK::Transform(SimTK::Vec3(0, 0, -step));
+    retreat_m += step;
+  }
+  return X_OH;
+}
+
+// Runs the pre-grasp x with plan.execute.config into dir: this plan's object at
+// X_WO = X_WH X_OH^-1 (X_WH the execute config's hand base; X_OH backed off by
+// clearPreGrasp), initial = posture(x); the auto-grasp then closes the hand.
+Execution executeGrasp(PlanRun& run, const std::vector<double>& x, const std::string& dir) {
+  YAML::Node tree = YAML::Clone(run.execute_tree);
+  YAML::Node obj = YAML::Clone(run.cfg->record["objects"][0]);
+  Execution e;
+  // object pose in World: position (mm) and URDF roll-pitch-yaw (deg)
+  const SimTK::Transform X_OH = clearPreGrasp(run, run.posture(x), handPoseInObject(x), e.retreat_m);
+  const SimTK::Transform X_WO = run.X_WH_execute * ~X_OH;
+  const SimTK::Vec3 rpy_rad = X_WO.R().convertThreeAxesRotationToThreeAngles(SimTK::SpaceRotationSequence, SimTK::XAxis,
+                                                                              SimTK::YAxis, SimTK::ZAxis);
+  for (int i = 0; i < 3; ++i) {
+    obj["position_mm"][i] = X_WO.p()[i] / kMm;
+    obj["rpy_deg"][i] = rpy_rad[i] / kDeg;
+  }
+  tree["objects"] = YAML::Node(YAML::NodeType::Sequence);
+  tree["objects"].push_back(obj);
+  // the pre-grasp posture: degrees (revolute) or millimetres (prismatic)
+  YAML::Node initial(YAML::NodeType::Map);
+  const SimTK::Vector q = run.posture(x);
+  const std::vector<std::string> names = actuatedNames(*run.plant);
+  for (int a = 0; a < q.size(); ++a) {
+    const bool prismatic = run.plant->joints()[run.plant->actuatedJoints()[a]].type == JointType::Prismatic;
+    initial[prismatic ? "q_mm" : "q_deg"][names[a]] = q[a] / (prismatic ? kMm : kDeg);
+  }
+  tree["initial"] = initial;
+  try {
+    const RunOutcome o = runExperiment(parseConfig(tree, run.pc->execute.config), dir);
+    e.status = o.status;
+    e.reason = o.reason;
+    e.force_closure = o.metric("force_closure") == 1;
+    e.epsilon = o.metric("epsilon");
+    e.contacts = o.metric("num_contacts");
+  } catch (const ConfigError& err) {
+    e.status = "not_run";
+    e.reason = err.what();
+  }
+  return e;
+}
+
+using RankedGrasp = std::pair<const AnnealedState*, ClosedGrasp>;
+
+// Restarts r = 0 .. R-1 of the annealing from the middle of every range, restart r
+// seeded seed + r; their per-step trace into `trace`, their best states pooled.
+std::vector<AnnealedState> annealRestarts(PlanRun& run, CsvTable& trace) {
+  const PlanConfig& pc = *run.pc;
   std::vector<double> x0;
-  for (const SearchVariable& v : space.variables) x0.push_back(0.5 * (v.lo + v.hi));
+  for (const SearchVariable& v : run.space.variables) x0.push_back(0.5 * (v.lo + v.hi));
   AnnealOptions ao;
-  ao.T0 = pc->T0;
-  ao.c = pc->c;
-  ao.d = pc->d;
-  ao.steps = pc->steps;
-  ao.keep_best = static_cast<int>(pc->keep_best);
-  ao.distinct_distance = pc->distinct_distance;
-  // independent restarts r = 0 .. R-1 from x0, restart r seeded with seed + r
-  CsvTable trace;
+  ao.T0 = pc.T0;
+  ao.c = pc.c;
+  ao.d = pc.d;
+  ao.steps = pc.steps;
+  ao.keep_best = static_cast<int>(pc.keep_best);
+  ao.distinct_distance = pc.distinct_distance;
   trace.header = {"restart", "step", "temperature", "candidate_energy", "energy", "accepted"};
   std::vector<AnnealedState> pool;
-  for (long r = 0; r < pc->restarts; ++r) {
-    ao.seed = static_cast<std::uint64_t>(pc->seed + r);
-    const AnnealResult res = anneal(space, [this](const std::vector<double>& x) { return energyOf(x); }, x0, ao);
-    for (const AnnealStep& s : res.trace)
-      trace.rowText({std::to_string(r), std::to_string(s.step), formatDouble(s.temperature),
-                     formatDouble(s.candidate_energy), formatDouble(s.energy), s.accepted ? "1" : "0"});
+  for (long r = 0; r < pc.restarts; ++r) {
+    ao.seed = static_cast<std::uint64_t>(pc.seed + r);
+    const AnnealResult res = anneal(run.space, [&run](const std::vector<double>& x) { return run.energyOf(x); }, x0, ao);
+    for (const AnnealStep& st : res.trace)
+      trace.rowText({std::to_string(r), std::to_string(st.step), formatDouble(st.temperature),
+                     formatDouble(st.candidate_energy), formatDouble(st.energy), st.accepted ? "1" : "0"});
     pool.insert(pool.end(), res.best.begin(), res.best.end());
   }
   // the best distinct states over all restarts: lowest energy first, one per neighbourhood
   std::stable_sort(pool.begin(), pool.end(), [](const AnnealedState& a, const AnnealedState& b) { return a.energy < b.energy; });
   std::vector<AnnealedState> best;
   for (const AnnealedState& st : pool) {
-    if (static_cast<long>(best.size()) >= pc->keep_best) break;
+    if (static_cast<long>(best.size()) >= pc.keep_best) break;
     bool distinct = true;
-    for (const AnnealedState& b : best) distinct = distinct && normalisedDistance(space, st.x, b.x) >= pc->distinct_distance && st.x != b.x;
+    for (const AnnealedState& b : best)
+      distinct = distinct && normalisedDistance(run.space, st.x, b.x) >= pc.distinct_distance && st.x != b.x;
     if (distinct) best.push_back(st);
   }
+  return best;
+}
+
+// grasps.csv: rank, the state, the closed posture, the planned and the executed grasp.
+CsvTable graspsTable(const PlanRun& run, const std::vector<RankedGrasp>& closed, const std::vector<Execution>& exec) {
+  CsvTable t;
+  t.header = {"rank", "anneal_step", "energy"};
+  for (const SearchVariable& v : run.space.variables) t.header.push_back(v.name);
+  for (const std::string& n : actuatedNames(*run.plant)) t.header.push_back(n + "_closed_q");
+  for (const char* h : {"num_contacts", "force_closure", "epsilon", "volume", "executed_status", "executed_retreat_m", "executed_contacts",
+                        "executed_force_closure", "executed_epsilon", "held"})
+    t.header.push_back(h);
+  for (size_t r = 0; r < closed.size(); ++r) {
+    const auto& [b, g] = closed[r];
+    const Execution e = r < exec.size() ? exec[r] : Execution{};
+    std::vector<std::string> row{std::to_string(r + 1), std::to_string(b->step), formatDouble(b->energy)};
+    for (double v : b->x) row.push_back(formatDouble(v));
+    for (int a = 0; a < g.q.size(); ++a) row.push_back(formatDouble(g.q[a]));
+    for (const std::string& v : {std::to_string(g.contacts.size()), std::string(g.quality.force_closure ? "1" : "0"),
+                                 formatDouble(g.quality.epsilon), formatDouble(g.quality.volume), e.status,
+                                 formatDouble(e.retreat_m), formatDouble(e.contacts), std::string(e.force_closure ? "1" : "0"),
+                                 formatDouble(e.epsilon), std::string(e.held() ? "1" : "0")})
+      row.push_back(v);
+    t.rowText(row);
+  }
+  return t;
+}
+
+void PlanRun::finish(const SimTK::State*, RunResults& out) {
+  CsvTable trace;
+  const std::vector<AnnealedState> best = annealRestarts(*this, trace);
   // close each kept state, rank by epsilon then volume
-  std::vector<std::pair<const AnnealedState*, ClosedGrasp>> closed;
+  std::vector<RankedGrasp> closed;
   for (const AnnealedState& b : best)
     if (std::isfinite(b.energy)) closed.emplace_back(&b, closeHand(*this, b.x));
   std::stable_sort(closed.begin(), closed.end(), [](const auto& a, const auto& b) {
     return std::tie(a.second.quality.epsilon, a.second.quality.volume) > std::tie(b.second.quality.epsilon, b.second.quality.volume);
   });
-  CsvTable grasps;
-  grasps.header = {"rank", "anneal_step", "energy"};
-  for (const SearchVariable& v : space.variables) grasps.header.push_back(v.name);
-  for (const std::string& n : actuatedNames(*plant)) grasps.header.push_back(n + "_closed_q");
-  for (const char* h : {"num_contacts", "force_closure", "epsilon", "volume"}) grasps.header.push_back(h);
-  int fc = 0;
-  for (size_t r = 0; r < closed.size(); ++r) {
-    const auto& [b, g] = closed[r];
-    std::vector<std::string> row{std::to_string(r + 1), std::to_string(b->step), formatDouble(b->energy)};
-    for (double v : b->x) row.push_back(formatDouble(v));
-    for (int a = 0; a < g.q.size(); ++a) row.push_back(formatDouble(g.q[a]));
-    row.push_back(std::to_string(g.contacts.size()));
-    row.push_back(g.quality.force_closure ? "1" : "0");
-    row.push_back(formatDouble(g.quality.epsilon));
-    row.push_back(formatDouble(g.quality.volume));
-    grasps.rowText(row);
-    fc += g.quality.force_closure ? 1 : 0;
+  // the top plan.execute.grasps in the dynamics, into execute/rank_N
+  namespace fs = std::filesystem;
+  const fs::path exec_dir = fs::path(output_dir) / "execute";
+  fs::remove_all(exec_dir);
+  std::vector<Execution> exec;
+  ordered_json ej = ordered_json::array();
+  for (size_t r = 0; r < closed.size() && static_cast<long>(r) < pc->execute.grasps; ++r) {
+    const std::string folder = "execute/rank_" + std::to_string(r + 1);
+    exec.push_back(executeGrasp(*this, closed[r].first->x, (fs::path(output_dir) / folder).string()));
+    const Execution& e = exec.back();
+    const GwsResult& q = closed[r].second.quality;
+    ej.push_back({{"rank", r + 1}, {"folder", folder}, {"status", e.status}, {"reason", e.reason},
+                  {"planned_epsilon", q.epsilon}, {"executed_epsilon", numberOrNull(e.epsilon)},
+                  {"planned_contacts", closed[r].second.contacts.size()}, {"executed_contacts", numberOrNull(e.contacts)},
+                  {"retreat_m", e.retreat_m},
+                  {"held", e.held()}});
   }
+  int fc = 0, held = 0;
+  for (const auto& c : closed) fc += c.second.quality.force_closure ? 1 : 0;
+  for (const Execution& e : exec) held += e.held() ? 1 : 0;
   const bool any = !closed.empty();
   out.metrics = {{"best_energy", best.empty() ? ordered_json(nullptr) : numberOrNull(best.front().energy)},
                  {"best_epsilon", any ? closed.front().second.quality.epsilon : 0.0},
                  {"best_volume", any ? closed.front().second.quality.volume : 0.0},
                  {"force_closure_grasps", fc},
-                 {"grasps", closed.size()}};
+                 {"grasps", closed.size()},
+                 {"executed_grasps", exec.size()},
+                 {"held_grasps", held},
+                 {"best_executed_epsilon", exec.empty() ? ordered_json(nullptr) : numberOrNull(exec.front().epsilon)}};
   out.meta["energy_evaluations"] = evaluations;
   out.meta["illegal_states"] = illegal;
   out.meta["virtual_contacts"] = virtual_points.size();
+  out.meta["executions"] = ej;
   out.verdict = fc > 0 ? std::to_string(fc) + " force-closure grasps of " + std::to_string(closed.size())
                        : "no force-closure grasp found in " + std::to_string(pc->restarts) + " x " +
                              std::to_string(pc->steps) + " steps";
-  out.files.emplace_back("grasps.csv", grasps.text());
+  if (!exec.empty())
+    out.verdict += "; the dynamics holds " + std::to_string(held) + " of the top " + std::to_string(exec.size());
+  for (const Execution& e : exec)
+    if (e.status == "not_run") out.warnings.push_back("a planned grasp could not be executed: " + e.reason);
+  out.files.emplace_back("grasps.csv", graspsTable(*this, closed, exec).text());
   out.files.emplace_back("plan.csv", trace.text());
 }
 
@@ -418,7 +627,7 @@ class PlanKind : public ExperimentKind {
   }
   std::vector<std::string> extraFiles() const override { return {"grasps.csv", "plan.csv"}; }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string&) const override { return ""; }
+  std::string plotCommand(const std::string& dir) const override { return "plan_figures.py " + dir; }
 };
 
 }  // namespace
