@@ -1,12 +1,17 @@
 #include "experiments/csv_writer.h"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <cerrno>
 
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
+
+#include "experiments/atomic_file.h"
 
 namespace handsim {
 
@@ -18,22 +23,41 @@ std::string formatDouble(double v) {
   return std::string(buf, r.ptr);
 }
 
+// Bytes buffered before a write(2): large enough that syscalls do not matter.
+constexpr size_t kCsvBufferBytes = 1 << 16;
+
 CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& header)
     : path_(path), tmp_(path + ".partial"), columns_(header.size()) {
-  f_ = std::fopen(tmp_.c_str(), "w");
-  if (!f_) throw std::runtime_error(tmp_ + ": cannot open for writing");
-  std::string h;
-  for (size_t i = 0; i < header.size(); ++i) h += (i ? "," : "") + header[i];
-  h += "\n";
-  std::fwrite(h.data(), 1, h.size(), f_);
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw OutputError(path_, "open", errno);
+  for (size_t i = 0; i < header.size(); ++i) buf_ += (i ? "," : "") + header[i];
+  buf_ += "\n";
 }
 
 CsvWriter::~CsvWriter() {
-  if (f_) abandon();
+  if (kept_.empty()) abandon();
+}
+
+void CsvWriter::flush() {
+  if (failed_ || buf_.empty()) return;
+  try {
+    writeAll(fd_, buf_.data(), buf_.size(), path_);
+  } catch (const OutputError&) {
+    failed_ = true;
+    buf_.clear();
+    throw;
+  }
+  buf_.clear();
+}
+
+std::string CsvWriter::partialPath() const {
+  const std::filesystem::path p(path_);
+  return (p.parent_path() / (p.stem().string() + ".partial.csv")).string();
 }
 
 void CsvWriter::row(const std::vector<double>& values) {
-  if (!f_) throw std::runtime_error(path_ + ": row() after finish()");
+  if (!kept_.empty()) throw std::runtime_error(path_ + ": row() after finish()");
+  if (failed_) throw std::runtime_error(path_ + ": row() after a failed write");
   if (values.size() != columns_)
     throw std::runtime_error(path_ + ": row has " + std::to_string(values.size()) + " values, header has " +
                              std::to_string(columns_));
@@ -50,27 +74,44 @@ void CsvWriter::row(const std::vector<double>& values) {
     }
   }
   line_ += '\n';
-  std::fwrite(line_.data(), 1, line_.size(), f_);
+  buf_ += line_;
   ++rows_;
+  if (buf_.size() >= kCsvBufferBytes) flush();
 }
 
 std::string CsvWriter::finish() {
-  std::fflush(f_);
-  fsync(fileno(f_));
-  std::fclose(f_);
-  f_ = nullptr;
-  std::filesystem::rename(tmp_, path_);
+  if (!kept_.empty()) throw std::runtime_error(path_ + ": finish() after finish() or abandon()");
+  if (failed_) throw std::runtime_error(path_ + ": finish() after a failed write");
+  try {
+    flush();
+    if (::fsync(fd_) != 0 && errno != EINVAL) throw OutputError(path_, "fsync", errno);
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) throw OutputError(path_, "close", errno);
+    if (::rename(tmp_.c_str(), path_.c_str()) != 0) throw OutputError(path_, "rename", errno);
+    kept_ = path_;
+  } catch (const OutputError&) {
+    failed_ = true;
+    abandon();
+    throw;
+  }
   return path_;
 }
 
 std::string CsvWriter::abandon() {
-  std::fflush(f_);
-  std::fclose(f_);
-  f_ = nullptr;
-  std::filesystem::path p(path_);
-  const std::string kept = (p.parent_path() / (p.stem().string() + ".partial.csv")).string();
-  std::filesystem::rename(tmp_, kept);
-  return kept;
+  if (!kept_.empty()) return kept_;
+  // what was written stays readable under the partial name; nothing is left under a temp name
+  if (fd_ >= 0) {
+    try {
+      flush();
+    } catch (const OutputError&) {
+    }
+    ::close(fd_);
+    fd_ = -1;
+  }
+  kept_ = partialPath();
+  if (::rename(tmp_.c_str(), kept_.c_str()) != 0) ::unlink(tmp_.c_str());
+  return kept_;
 }
 
 void CsvTable::row(const std::vector<double>& values) {

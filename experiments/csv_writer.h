@@ -12,7 +12,8 @@ std::string formatDouble(double v);
 
 /// Streams rows to a file. The file is written as `<path>.partial` and renamed
 /// to `path` by finish(); abandon() keeps it under `<stem>.partial.csv` so a
-/// half-written file is never mistaken for a finished one.
+/// half-written file is never mistaken for a finished one. A failed write
+/// (full disk) throws OutputError; the writer then only abandons.
 class CsvWriter {
  public:
   CsvWriter(const std::string& path, const std::vector<std::string>& header);
@@ -20,20 +21,29 @@ class CsvWriter {
   CsvWriter(const CsvWriter&) = delete;
   CsvWriter& operator=(const CsvWriter&) = delete;
 
-  /// Appends one row; must have as many values as the header. Throws std::runtime_error.
+  /// Appends one row; must have as many values as the header. Throws
+  /// std::runtime_error (wrong count) or OutputError (a failed write).
   void row(const std::vector<double>& values);
-  /// Flushes, fsyncs and renames to the final path. Returns it.
+  /// Flushes, fsyncs and renames to the final path. Returns it. Throws OutputError
+  /// (the file is then kept as `<stem>.partial.csv`, as by abandon()).
   std::string finish();
-  /// Flushes and keeps the file as `<stem>.partial.csv`. Returns that path.
+  /// Flushes (unless a write failed) and keeps the file as `<stem>.partial.csv`.
+  /// Returns that path (or the final one if finish() succeeded). Does not throw.
   std::string abandon();
+  /// The name abandon() keeps the file under.
+  std::string partialPath() const;
   size_t rows() const { return rows_; }
   size_t columns() const { return columns_; }
 
  private:
+  // Writes out buf_ (throws OutputError, and the writer is then failed_).
+  void flush();
   std::string path_, tmp_;
-  std::FILE* f_ = nullptr;
+  int fd_ = -1;
+  bool failed_ = false;  ///< a write failed: no more writes
+  std::string kept_;     ///< where the file ended (final or partial name), "" while open
   size_t columns_ = 0, rows_ = 0;
-  std::string line_;
+  std::string line_, buf_;
 };
 
 /// A small CSV table held in memory (a kind's extra file: grasp.csv, contacts.csv ...).

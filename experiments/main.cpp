@@ -8,7 +8,9 @@
 #include "experiments/config.h"
 #include "experiments/experiment.h"
 #include "experiments/runner.h"
+#include "experiments/atomic_file.h"
 #include "experiments/slurm.h"
+#include "experiments/stop_signal.h"
 #include "experiments/sweep_driver.h"
 #include "model/hand_model.h"
 #include "model/model_error.h"
@@ -56,6 +58,7 @@ int doRun(const Args& a) {
   const handsim::Config cfg = handsim::loadConfig(a.config_path);
   if (cfg.sweep.present) std::cerr << "handsim: note: the sweep: section is ignored by `run` (use `sweep`)\n";
   const std::string out = a.defaultOut();
+  handsim::installStopSignalHandlers();
   const handsim::RunOutcome oc = handsim::runExperiment(cfg, out);
   std::cout << "run: " << cfg.kind << " " << oc.status << " at t = " << oc.t_end_s << " s"
             << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";
@@ -63,6 +66,8 @@ int doRun(const Args& a) {
   if (!oc.verdict.empty()) std::cout << "  " << oc.verdict << "\n";
   for (const std::string& w : oc.warnings) std::cerr << "handsim: warning: " << w << "\n";
   const std::string plot_cmd = cfg.experiment->plotCommand(out);
+  // a signal after the last sample: the run is complete, the exit code still says it was stopped
+  if (const int sig = handsim::stopSignal()) return 128 + sig;
   if (a.do_plot && cfg.output.plots && !plot_cmd.empty() && plot(plot_cmd) != 0) return 2;
   return oc.ok ? 0 : 3;
 }
@@ -79,14 +84,36 @@ int doSlurm(Args a, bool array_size_given) {
   return 0;
 }
 
+// The sweep's exit code, with a message when it stopped early or a run raised an error.
+int sweepExitCode(const Args& a, const handsim::SweepReport& r) {
+  const std::string resume = "`handsim sweep " + a.config_path + " --out " + a.sweep.out_dir + " --resume` continues";
+  const int sig = r.stop_signal ? r.stop_signal : handsim::stopSignal();
+  if (sig) {
+    std::cerr << "handsim: sweep interrupted by " << handsim::signalName(sig) << ": " << r.not_done
+              << " runs not done (their temp folders removed); " << resume << "\n";
+    return 128 + sig;
+  }
+  if (!r.stop_reason.empty()) {
+    std::cerr << "handsim: error: sweep stopped: " << r.stop_reason << "; " << r.not_done
+              << " runs not done; free space (or fix the output folder), then " << resume << "\n";
+    return 5;
+  }
+  if (r.errors) {
+    std::cerr << "handsim: error: " << r.errors << " runs raised an error (failed, reason in summary.csv)\n";
+    return 3;
+  }
+  if (a.do_plot) plot("sweep_figures.py " + a.sweep.out_dir + " --out " + a.sweep.out_dir);
+  return 0;
+}
+
 int doSweep(Args a) {
   if (!a.shard_spec.empty()) a.sweep.shard = handsim::parseShard(a.shard_spec);
   a.sweep.out_dir = a.defaultOut();
+  handsim::installStopSignalHandlers();
   const handsim::SweepReport r = handsim::runSweep(a.config_path, a.sweep);
   std::cout << "sweep: " << r.selected << " of " << r.total << " runs selected, " << r.ran << " ran, " << r.skipped
             << " skipped (complete), " << r.failed << " failed -> " << a.sweep.out_dir << "\n";
-  if (a.do_plot) plot("sweep_figures.py " + a.sweep.out_dir + " --out " + a.sweep.out_dir);
-  return 0;
+  return sweepExitCode(a, r);
 }
 
 int doMerge(const Args& a) {
@@ -156,6 +183,12 @@ int main(int argc, char** argv) {
     if (*run_cmd) return doRun(a);
     if (*sweep_cmd) return a.slurm ? doSlurm(a, array_opt->count() > 0) : doSweep(a);
     if (*merge_cmd) return doMerge(a);
+  } catch (const handsim::Interrupted& e) {
+    std::cerr << "handsim: " << e.what() << " (meta.json says interrupted; what was written is kept as *.partial.*)\n";
+    return 128 + e.signal;
+  } catch (const handsim::OutputError& e) {
+    std::cerr << "handsim: error: " << e.what() << " (meta.json says failed when it could be written; partial files are kept as *.partial.*)\n";
+    return 5;
   } catch (const std::exception& e) {
     std::cerr << "handsim: error: " << e.what() << "\n";
     return 1;

@@ -2,12 +2,14 @@
 
 #include <chrono>
 #include <cmath>
+#include <exception>
 #include <filesystem>
 
 #include "contact/integrators.h"
 #include "experiments/atomic_file.h"
 #include "experiments/csv_writer.h"
 #include "experiments/experiment.h"
+#include "experiments/stop_signal.h"
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
@@ -173,6 +175,53 @@ ordered_json accuracyCheck(const Config& cfg, const std::vector<std::vector<doub
   return j;
 }
 
+// meta.json of a run cut short by a fault of the output folder or a stop signal:
+// status failed (or interrupted), the reason, the trajectory as kept. Best effort:
+// on a full disk it may itself fail (then meta.partial.json keeps what was written).
+void writeAbortMeta(const fs::path& dir, const Config& cfg, const RunOptions& options, const std::string& status,
+                    const std::string& reason, const std::string& traj, size_t samples, double t_s) {
+  ordered_json meta;
+  if (!options.sweep_meta_json.empty()) {
+    const ordered_json sm = ordered_json::parse(options.sweep_meta_json);
+    meta["run_index"] = sm["run_index"];
+    meta["run_id"] = sm["run_id"];
+    meta["sweep"] = sm;
+  }
+  meta["handsim_version"] = HANDSIM_VERSION;
+  meta["git_revision"] = HANDSIM_GIT_REV;
+  meta["kind"] = cfg.kind;
+  meta["status"] = status;
+  meta["t_end_s"] = t_s;
+  meta["reason"] = reason;
+  meta["trajectory"] = fs::path(traj).filename().string();
+  meta["trajectory_complete"] = fs::path(traj).filename() == "trajectory.csv";
+  meta["samples"] = samples;
+  meta["metrics"] = ordered_json::object();
+  meta["config"] = ordered_json::parse(configToJson(cfg));
+  try {
+    writeFileAtomic((dir / "meta.json").string(), meta.dump(2) + "\n", (dir / partialName("meta.json")).string());
+  } catch (const OutputError&) {
+  }
+}
+
+// Ends a run on `fault` (an OutputError or Interrupted): keeps the trajectory as
+// trajectory.partial.csv (unless already complete), records why in meta.json, rethrows.
+[[noreturn]] void abortRun(const fs::path& dir, CsvWriter& csv, const Config& cfg, const RunOptions& options,
+                           const std::exception_ptr& fault, double t_s) {
+  const std::string traj = csv.abandon();
+  std::string status = "failed", reason;
+  try {
+    std::rethrow_exception(fault);
+  } catch (const OutputError& e) {
+    reason = e.reasonInFolder();
+  } catch (const Interrupted& e) {
+    status = "interrupted";
+    reason = e.what();
+  }
+  writeAbortMeta(dir, cfg, options, status, reason, traj, csv.rows(), t_s);
+  std::rethrow_exception(fault);
+}
+
 }  // namespace
 
 RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const RunOptions& options) {
@@ -197,7 +246,16 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   std::vector<double> row(header.size());
   LastGood last_good;
   std::vector<std::vector<double>> q_samples;  // for integrator.check_accuracy
+  std::exception_ptr fault;  // a failed write or a stop signal in onSample: the run is abandoned
+  double t_sample_s = 0;
   auto onSample = [&](const SimTK::State& s) {
+    // a stop signal abandons the run; the integrators may turn a throw into a failed run: remember the cause
+    if (const int sig = stopSignal()) {
+      fault = std::make_exception_ptr(
+          Interrupted(sig, "interrupted by " + signalName(sig) + " at t = " + formatDouble(s.getTime()) + " s"));
+      std::rethrow_exception(fault);
+    }
+    t_sample_s = s.getTime();
     last_good.add(s, model, moving);
     if (cfg.integrator.check_accuracy) {
       q_samples.emplace_back();
@@ -208,21 +266,37 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
     for (int j : moving) row[c++] = s.getQ()[model.joints()[j].q_index];
     for (int j : moving) row[c++] = s.getU()[model.joints()[j].q_index];
     run->sample(s, row.data() + common);
-    csv.row(row);
+    try {
+      csv.row(row);
+    } catch (const OutputError&) {
+      fault = std::current_exception();
+      throw;
+    }
   };
   SimulationResult sim;
   try {
     sim = simulate(model, run->state(), simulationOptions(cfg, *run), onSample);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(cfg.source + ": integrator: " + e.what());
+  } catch (...) {
+    if (!fault) throw;
   }
+  if (fault) abortRun(dir, csv, cfg, options, fault, t_sample_s);
 
   RunOutcome out;
   out.ok = sim.status == RunStatus::Ok;
   out.status = out.ok ? "ok" : "failed";
   out.t_end_s = sim.t_end_s;
   out.reason = sim.reason;
-  const std::string traj = out.ok ? csv.finish() : csv.abandon();
+  // a failed write from here on: the trajectory kept as partial, meta.json says why (abortRun rethrows)
+  auto guarded = [&](auto&& write) {
+    try {
+      return write();
+    } catch (const OutputError&) {
+      abortRun(dir, csv, cfg, options, std::current_exception(), sim.t_end_s);
+    }
+  };
+  const std::string traj = guarded([&] { return out.ok ? csv.finish() : csv.abandon(); });
   // the last state, unless it diverged beyond evaluation
   const SimTK::State* last = &run->state();
   try {
@@ -240,16 +314,16 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   files["trajectory.csv"] = fs::path(traj).filename().string();
   for (const auto& [name, content] : res.files) {
     const std::string written = out.ok ? name : partialName(name);
-    writeFileAtomic((dir / written).string(), content);
+    guarded([&] { writeFileAtomic((dir / written).string(), content, (dir / partialName(name)).string()); });
     files[name] = written;
   }
-  writeFileAtomic((dir / "config.yaml").string(), configToYaml(cfg));
+  guarded([&] { writeFileAtomic((dir / "config.yaml").string(), configToYaml(cfg), (dir / partialName("config.yaml")).string()); });
   out.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
 
   const ordered_json meta =
       metaJson(cfg, options, out, traj, files, csv.rows(), out.ok ? ordered_json() : last_good.json(model, moving), sim, res,
                model.description().warnings);
-  writeFileAtomic((dir / "meta.json").string(), meta.dump(2) + "\n");
+  guarded([&] { writeFileAtomic((dir / "meta.json").string(), meta.dump(2) + "\n", (dir / partialName("meta.json")).string()); });
   return out;
 }
 

@@ -8,7 +8,10 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <cstdlib>
 #include <map>
+#include <new>
+#include <stdexcept>
 #include <mutex>
 #include <nlohmann/json.hpp>
 #include <thread>
@@ -16,6 +19,7 @@
 #include "experiments/atomic_file.h"
 #include "experiments/csv_writer.h"
 #include "experiments/runner.h"
+#include "experiments/stop_signal.h"
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
@@ -72,7 +76,7 @@ void writeSummary(const ordered_json& sweep, const std::map<int, ordered_json>& 
     for (const auto& m : names) s += "," + jsonNumberText(meta["metrics"].value(m, ordered_json()));
     s += "," + csvField(meta.value("reason", "")) + "\n";
   }
-  writeFileAtomic((out / "summary.csv").string(), s);
+  writeFileAtomic((out / "summary.csv").string(), s, (out / "summary.partial.csv").string());
 }
 
 ordered_json sweepJson(const std::string& config_path, const SweepConfig& sc, const std::vector<SweepRun>& runs) {
@@ -249,44 +253,129 @@ ordered_json sweepMeta(const SweepRun& r) {
   return sm;
 }
 
+// A failed run's meta.json (the run could not start, or raised an exception):
+// listed in summary.csv with its reason. Throws OutputError.
+void writeFailedMeta(const SweepRun& r, const fs::path& dir, const std::string& reason) {
+  ordered_json meta;
+  meta["run_index"] = r.index;
+  meta["run_id"] = r.id;
+  meta["sweep"] = sweepMeta(r);
+  meta["status"] = "failed";
+  meta["t_end_s"] = 0.0;
+  meta["reason"] = reason;
+  meta["metrics"] = ordered_json::object();
+  writeFileAtomic((dir / "meta.json").string(), meta.dump(2) + "\n", (dir / "meta.partial.json").string());
+}
+
+// Renames the complete tmp_dir to final_dir. Returns false if neither holds a finished run.
+bool commitRunDir(const fs::path& tmp_dir, const fs::path& final_dir) {
+  fs::remove_all(final_dir);
+  std::error_code rename_ec;
+  fs::rename(tmp_dir, final_dir, rename_ec);
+  if (!rename_ec) return true;
+  // another process (a requeued copy of this task) finished the same run
+  // first: its result is identical (deterministic runs), so keep it
+  fs::remove_all(tmp_dir, rename_ec);
+  if (!readMeta(final_dir).is_null()) return true;
+  std::fprintf(stderr, "sweep: %s: cannot complete run (%s)\n", final_dir.c_str(), rename_ec.message().c_str());
+  return false;
+}
+
+// Test hook: HANDSIM_TEST_THROW_IN_RUN=<run index> makes that run's worker throw
+// (std::logic_error), as a bug in a kind would.
+void injectThrowForTest(const SweepRun& r) {
+  static const char* v = std::getenv("HANDSIM_TEST_THROW_IN_RUN");
+  if (v && std::atol(v) == static_cast<long>(r.index))
+    throw std::logic_error("injected exception in run " + std::to_string(r.index));
+}
+
+// How a run of the sweep ended: done ok, failed (diverged), raised an exception
+// (listed as failed with it as reason), or abandoned (the sweep stops: not done).
+enum class RunEnd { Ok, Failed, Error, Abandoned };
+
 // One run of the sweep, built in runs/<id><tmp_suffix>/ and renamed to runs/<id>/
-// when complete. Returns false if it failed (or could not be completed).
-bool runOne(const SweepRun& r, const Config& cfg, const fs::path& out, const std::string& tmp_suffix) {
+// when complete. Throws OutputError (a full disk ...) and Interrupted (a stop
+// signal): the sweep stops.
+RunEnd runOne(const SweepRun& r, const Config& cfg, const fs::path& out, const std::string& tmp_suffix) {
   const fs::path final_dir = out / "runs" / r.id;
   const fs::path tmp_dir = out / "runs" / (r.id + tmp_suffix);
   fs::remove_all(tmp_dir);
   fs::create_directories(tmp_dir);
-  const ordered_json sm = sweepMeta(r);
   RunOptions ro;
-  ro.sweep_meta_json = sm.dump();
-  bool ok = false;
+  ro.sweep_meta_json = sweepMeta(r).dump();
+  RunEnd end = RunEnd::Failed;
   try {
-    ok = runExperiment(cfg, tmp_dir.string(), ro).ok;
+    injectThrowForTest(r);
+    end = runExperiment(cfg, tmp_dir.string(), ro).ok ? RunEnd::Ok : RunEnd::Failed;
+  } catch (const OutputError&) {
+    throw;
+  } catch (const Interrupted&) {
+    throw;
+  } catch (const fs::filesystem_error&) {
+    throw;  // the output folder, not the run
+  } catch (const std::bad_alloc&) {
+    throw;
   } catch (const std::exception& e) {
-    // a run that cannot even start is a failed run, listed with its reason
-    ordered_json meta;
-    meta["run_index"] = r.index;
-    meta["run_id"] = r.id;
-    meta["sweep"] = sm;
-    meta["status"] = "failed";
-    meta["t_end_s"] = 0.0;
-    meta["reason"] = e.what();
-    meta["metrics"] = ordered_json::object();
-    writeFileAtomic((tmp_dir / "meta.json").string(), meta.dump(2) + "\n");
+    // a run that cannot even start, or that raised an exception, is a failed run, listed with its reason
+    writeFailedMeta(r, tmp_dir, e.what());
+    end = RunEnd::Error;
   }
-  fs::remove_all(final_dir);
-  std::error_code rename_ec;
-  fs::rename(tmp_dir, final_dir, rename_ec);
-  if (rename_ec) {
-    // another process (a requeued copy of this task) finished the same run
-    // first: its result is identical (deterministic runs), so keep it
-    fs::remove_all(tmp_dir, rename_ec);
-    if (readMeta(final_dir).is_null()) {
-      std::fprintf(stderr, "sweep: %s: cannot complete run (%s)\n", final_dir.c_str(), rename_ec.message().c_str());
-      return false;
-    }
+  return commitRunDir(tmp_dir, final_dir) ? end : RunEnd::Failed;
+}
+
+// Why the sweep stops before its last run: a stop signal or a fault of the output
+// folder (the first one reported wins). Shared by the workers.
+struct SweepStop {
+  std::atomic<bool> requested{false};
+  std::mutex mu;
+  int signal = 0;
+  std::string reason;
+  void set(int sig, const std::string& why) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (requested.exchange(true)) return;
+    signal = sig;
+    reason = why;
   }
-  return ok;
+};
+
+// runOne that never throws: a stop signal or a global fault (the output folder
+// cannot be written, memory is exhausted) stops the sweep; anything else fails this
+// run only. Removes the temp dir of an abandoned run.
+RunEnd runGuarded(const SweepRun& r, const Config& cfg, const fs::path& out, const std::string& tmp_suffix,
+                  SweepStop& stop) noexcept {
+  const fs::path tmp_dir = out / "runs" / (r.id + tmp_suffix);
+  std::error_code ec;
+  try {
+    return runOne(r, cfg, out, tmp_suffix);
+  } catch (const Interrupted& e) {
+    stop.set(e.signal, e.what());
+  } catch (const OutputError& e) {
+    stop.set(0, "run " + r.id + ": " + e.reasonInFolder());
+  } catch (const fs::filesystem_error& e) {
+    stop.set(0, e.what());
+  } catch (const std::bad_alloc&) {
+    stop.set(0, "out of memory (std::bad_alloc)");
+  } catch (...) {
+    stop.set(0, "unknown exception in sweep run " + std::to_string(r.index));
+  }
+  fs::remove_all(tmp_dir, ec);
+  return RunEnd::Abandoned;
+}
+
+// summary.csv from the finished runs; the report says why the sweep stopped, if it did.
+void finishSweep(const PreparedSweep& prepared, const std::vector<SweepRun>& runs, const fs::path& out, SweepReport& rep) {
+  std::map<int, ordered_json> metas;
+  for (const auto& r : runs) {
+    ordered_json m = readMeta(out / "runs" / r.id);
+    if (!m.is_null()) metas[r.index] = m;
+  }
+  try {
+    writeSummary(prepared.sweep, metas, out);
+  } catch (const OutputError& e) {
+    // the first fault is the one to report; summary.csv is rebuilt by --resume or merge
+    if (rep.stop_reason.empty()) rep.stop_reason = e.what();
+    rep.summary_written = false;
+  }
 }
 
 }  // namespace
@@ -304,12 +393,21 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
 
   int jobs = opt.jobs > 0 ? opt.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   jobs = std::max(1, std::min<int>(jobs, static_cast<int>(std::max<size_t>(todo.size(), 1))));
-  std::atomic<size_t> next{0}, done{0}, failed{0};
+  std::atomic<size_t> next{0}, done{0}, failed{0}, errors{0};
   const long exit_after = exitAfterRuns();
   Progress progress(todo.size());
-  auto worker = [&]() {
-    for (size_t k; (k = next++) < todo.size();) {
-      if (!runOne(runs[todo[k]], prepared.configs[todo[k]], out, ".tmp." + my_tag)) ++failed;
+  SweepStop stop;
+  // no exception leaves a worker (runGuarded is noexcept); a stop lets the current runs end
+  auto worker = [&]() noexcept {
+    for (size_t k; !stop.requested && (k = next++) < todo.size();) {
+      if (const int sig = stopSignal()) {
+        stop.set(sig, "interrupted by " + signalName(sig));
+        break;
+      }
+      const RunEnd end = runGuarded(runs[todo[k]], prepared.configs[todo[k]], out, ".tmp." + my_tag, stop);
+      if (end == RunEnd::Abandoned) break;
+      if (end != RunEnd::Ok) ++failed;
+      if (end == RunEnd::Error) ++errors;
       const size_t d = ++done;
       if (exit_after >= 0 && static_cast<long>(d) >= exit_after) std::_Exit(75);
       progress.tick(d);
@@ -320,13 +418,11 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
   for (auto& t : pool) t.join();
   rep.ran = done;
   rep.failed = failed;
-
-  std::map<int, ordered_json> metas;
-  for (const auto& r : runs) {
-    ordered_json m = readMeta(out / "runs" / r.id);
-    if (!m.is_null()) metas[r.index] = m;
-  }
-  writeSummary(prepared.sweep, metas, out);
+  rep.errors = errors;
+  rep.not_done = todo.size() - done;
+  rep.stop_signal = stop.signal;
+  rep.stop_reason = stop.reason;
+  finishSweep(prepared, runs, out, rep);
   return rep;
 }
 

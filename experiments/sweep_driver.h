@@ -30,11 +30,19 @@ struct SweepReport {
   size_t total = 0;     ///< runs in the whole sweep
   size_t selected = 0;  ///< runs in this shard
   size_t ran = 0, skipped = 0, failed = 0;
+  size_t errors = 0;            ///< failed runs that raised an exception (not a numerical failure)
+  size_t not_done = 0;          ///< runs of this shard left undone because the sweep stopped
+  int stop_signal = 0;          ///< SIGINT / SIGTERM if a signal stopped the sweep
+  std::string stop_reason;      ///< why the sweep stopped early ("" if it did not)
+  bool summary_written = true;  ///< false if summary.csv could not be written
 };
 
 /// Runs (this shard of) the sweep in `config_path`. Every run's config is
-/// validated before anything is written (throws ConfigError). Failed runs do
-/// not stop the others; they are listed in summary.csv with their reason.
+/// validated before anything is written (throws ConfigError). Failed runs (also
+/// runs that raise an exception) do not stop the others; they are listed in
+/// summary.csv with their reason. A stop signal or a fault of the output folder
+/// (full disk) stops the sweep after abandoning the current runs (their temp dirs
+/// removed): the report says why (stop_signal, stop_reason); --resume continues.
 SweepReport runSweep(const std::string& config_path, const SweepOptions& options);
 
 /// Validates the config and every run of the sweep as runSweep does (throws

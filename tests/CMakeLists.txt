@@ -21,3 +21,6 @@ add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh ${PRO
 # SIGKILL a real sweep at seeded random moments and resume (tests/crash_safety_test.sh).
 add_test(NAME crash_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crash_safety_test.sh $<TARGET_FILE:handsim_cli> 9)
 set_tests_properties(crash_safety PROPERTIES TIMEOUT 300)
+# SIGINT a real run and SIGTERM a real sweep, then resume (tests/signal_resume_test.sh).
+add_test(NAME signal_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_resume_test.sh $<TARGET_FILE:handsim_cli>)
+set_tests_properties(signal_resume PROPERTIES TIMEOUT 120)
