@@ -175,6 +175,31 @@ ordered_json accuracyCheck(const Config& cfg, const std::vector<std::vector<doub
   return j;
 }
 
+// A fault inside the sample callback, remembered as the cause (the integrators may
+// turn a throw into a failed run): a stop signal or a failed write of trajectory.csv.
+struct SampleFault {
+  std::exception_ptr cause;
+  double t_s = 0;  ///< time of the last sample taken
+  // Throws Interrupted if a stop signal came.
+  void checkStop(double t) {
+    t_s = t;
+    if (const int sig = stopSignal()) {
+      cause = std::make_exception_ptr(Interrupted(sig, "interrupted by " + signalName(sig) + " at t = " + formatDouble(t) + " s"));
+      std::rethrow_exception(cause);
+    }
+  }
+  // Calls write(), remembering an OutputError it throws.
+  template <class F>
+  void write(F&& write) {
+    try {
+      write();
+    } catch (const OutputError&) {
+      cause = std::current_exception();
+      throw;
+    }
+  }
+};
+
 // meta.json of a run cut short by a fault of the output folder or a stop signal:
 // status failed (or interrupted), the reason, the trajectory as kept. Best effort:
 // on a full disk it may itself fail (then meta.partial.json keeps what was written).
@@ -246,16 +271,9 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   std::vector<double> row(header.size());
   LastGood last_good;
   std::vector<std::vector<double>> q_samples;  // for integrator.check_accuracy
-  std::exception_ptr fault;  // a failed write or a stop signal in onSample: the run is abandoned
-  double t_sample_s = 0;
+  SampleFault fault;  // a failed write or a stop signal in onSample: the run is abandoned
   auto onSample = [&](const SimTK::State& s) {
-    // a stop signal abandons the run; the integrators may turn a throw into a failed run: remember the cause
-    if (const int sig = stopSignal()) {
-      fault = std::make_exception_ptr(
-          Interrupted(sig, "interrupted by " + signalName(sig) + " at t = " + formatDouble(s.getTime()) + " s"));
-      std::rethrow_exception(fault);
-    }
-    t_sample_s = s.getTime();
+    fault.checkStop(s.getTime());
     last_good.add(s, model, moving);
     if (cfg.integrator.check_accuracy) {
       q_samples.emplace_back();
@@ -266,12 +284,7 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
     for (int j : moving) row[c++] = s.getQ()[model.joints()[j].q_index];
     for (int j : moving) row[c++] = s.getU()[model.joints()[j].q_index];
     run->sample(s, row.data() + common);
-    try {
-      csv.row(row);
-    } catch (const OutputError&) {
-      fault = std::current_exception();
-      throw;
-    }
+    fault.write([&] { csv.row(row); });
   };
   SimulationResult sim;
   try {
@@ -279,9 +292,9 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   } catch (const std::invalid_argument& e) {
     throw ConfigError(cfg.source + ": integrator: " + e.what());
   } catch (...) {
-    if (!fault) throw;
+    if (!fault.cause) throw;
   }
-  if (fault) abortRun(dir, csv, cfg, options, fault, t_sample_s);
+  if (fault.cause) abortRun(dir, csv, cfg, options, fault.cause, fault.t_s);
 
   RunOutcome out;
   out.ok = sim.status == RunStatus::Ok;

@@ -35,7 +35,7 @@ duration_s: 0.5
 sweep:
   parameters:
     - path: controller.omega_n_rad_per_s
-      values: [5, 10, 15, 20, 25, 30, 35, 40]
+      values: [5, 10, 15, 20, 25, 30, 35, 40, 45, 50, 55, 60]
 YAML
 
 # waits (up to 20 s) until the command $2... succeeds, or fails the test naming $1
@@ -49,6 +49,7 @@ wait_for() {
   fail "timed out waiting for $what"
 }
 finished_runs() { ls "$work/k/runs" 2> /dev/null | grep -cv '\.tmp\.' || true; }
+two_finished() { [ "$(finished_runs)" -ge 2 ]; }
 
 # handsim run, SIGINT once samples are being written
 "$cli" run "$work/long.yaml" --out "$work/run" > "$work/run.log" 2>&1 &
@@ -78,7 +79,7 @@ PY
 "$cli" sweep "$work/sweep.yaml" --out "$work/ref" --jobs 2 > /dev/null 2>&1 || fail "reference sweep failed"
 "$cli" sweep "$work/sweep.yaml" --out "$work/k" --jobs 2 > "$work/k.log" 2>&1 &
 pid=$!
-wait_for "two finished runs" test "$(finished_runs)" -ge 2
+wait_for "two finished runs" two_finished
 kill -TERM "$pid"
 rc=0
 wait "$pid" || rc=$?
@@ -87,7 +88,7 @@ grep -q "handsim: sweep interrupted by SIGTERM: [0-9]* runs not done (their temp
   "$work/k.log" || fail "sweep: no message: $(cat "$work/k.log")"
 ls "$work/k/runs" | grep -q '\.tmp\.' && fail "sweep: temp dirs left: $(ls "$work/k/runs")"
 done_runs=$(finished_runs)
-[ "$done_runs" -lt 8 ] || fail "the sweep finished before SIGTERM landed"
+[ "$done_runs" -lt 12 ] || fail "the sweep finished before SIGTERM landed"
 "$py" - "$work/k" "$done_runs" <<'PY' || fail "sweep: inconsistent state after SIGTERM"
 import json, os, sys
 d, n = sys.argv[1], int(sys.argv[2])
@@ -102,4 +103,4 @@ PY
 "$cli" sweep "$work/sweep.yaml" --out "$work/k" --jobs 2 --resume > "$work/k2.log" 2>&1 || fail "resume failed: $(cat "$work/k2.log")"
 cmp "$work/ref/summary.csv" "$work/k/summary.csv" || fail "summary.csv differs from the uninterrupted sweep"
 ls "$work/k/runs" | grep -q '\.tmp\.' && fail "temp dirs left after resume"
-echo "signal_resume: ok (run: exit 130; sweep: exit 143 with $done_runs of 8 runs done, resume equal byte for byte)"
+echo "signal_resume: ok (run: exit 130; sweep: exit 143 with $done_runs of 12 runs done, resume equal byte for byte)"
