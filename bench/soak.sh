@@ -3,7 +3,8 @@
 # resident memory (VmRSS) and open file descriptors once the first runs are done
 # and again near the end (both should be flat: no leak per run), and the runs/s.
 # Usage: bench/soak.sh [HANDSIM_CLI] [RUNS]    (default build/handsim_cli, 2000)
-# Prints one line per figure and writes bench/results/soak.txt.
+# Prints one line per figure and writes bench/results/soak.txt (and every sample,
+# "time_s runs_done rss_kB fds", to bench/results/soak_samples.txt).
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(dirname "$HERE")"
@@ -34,35 +35,32 @@ sweep:
       range: {from: 10, to: 60, num: $RUNS}
 YAML
 
-finished() { find "$TMP/out/runs" -mindepth 1 -maxdepth 1 -type d ! -name '*.tmp.*' 2> /dev/null | wc -l; }
-rss_kB() { awk '/^VmRSS/ {print $2}' "/proc/$1/status"; }
-fds() { ls "/proc/$1/fd" | wc -l; }
+finished() { ls -f "$TMP/out/runs" 2> /dev/null | grep -cv '^\.\|\.tmp\.' || true; }
 
 start=$(date +%s.%N)
 "$CLI" sweep "$TMP/soak.yaml" --out "$TMP/out" --jobs 2 > "$TMP/log" 2>&1 &
 pid=$!
-# "start": 5% of the runs done (the model cache, thread pool and allocator warmed up)
-while [ "$(finished)" -lt $((RUNS / 20)) ] && kill -0 "$pid" 2> /dev/null; do sleep 0.05; done
-t_first=$(date +%s.%N)
-n_first=$(finished)
-rss0=$(rss_kB "$pid")
-fd0=$(fds "$pid")
-# "end": 95% of the runs done
-while [ "$(finished)" -lt $((RUNS * 19 / 20)) ] && kill -0 "$pid" 2> /dev/null; do sleep 0.05; done
-t_last=$(date +%s.%N)
-n_last=$(finished)
-rss1=$(rss_kB "$pid")
-fd1=$(fds "$pid")
-hwm=$(awk '/^VmHWM/ {print $2}' "/proc/$pid/status")
+# every 0.2 s while it runs: time, finished runs, VmRSS (kB), open fds
+while kill -0 "$pid" 2> /dev/null; do
+  rss=$(awk '/^VmRSS/ {print $2}' "/proc/$pid/status" 2> /dev/null) || break
+  fd=$(ls "/proc/$pid/fd" 2> /dev/null | wc -l) || break
+  [ -n "$rss" ] && echo "$(date +%s.%N) $(finished) $rss $fd" >> "$TMP/samples"
+  sleep 0.2
+done
 wait "$pid"
 end=$(date +%s.%N)
 [ "$(finished)" = "$RUNS" ] || { echo "soak: only $(finished) of $RUNS runs finished" >&2; exit 1; }
 [ "$(grep -c ',ok,' "$TMP/out/summary.csv")" = "$RUNS" ] || { echo "soak: not every run ok" >&2; exit 1; }
 
+# "start": the first sample with 5% of the runs done (caches and allocator warm); "end": the
+# last one before 95% (after that the process reads every meta.json for summary.csv)
+read -r t_first n_first rss0 fd0 < <(awk -v n="$RUNS" '$2 >= n / 20' "$TMP/samples" | head -1)
+read -r t_last n_last rss1 fd1 < <(awk -v n="$RUNS" '$2 < n * 19 / 20' "$TMP/samples" | tail -1)
+cp "$TMP/samples" "$HERE/results/soak_samples.txt"
 {
   echo "soak: $RUNS runs, --jobs 2, $(nproc) cores, $(date -u +%Y-%m-%dT%H:%MZ), git $(git -C "$ROOT" rev-parse --short HEAD)"
   echo "wall: $(echo "$end - $start" | bc) s in all (validation of every run included)"
   echo "runs/s while running: $(echo "scale=1; ($n_last - $n_first) / ($t_last - $t_first)" | bc) ($n_first -> $n_last runs)"
-  echo "RSS: $rss0 kB at run $n_first, $rss1 kB at run $n_last (peak $hwm kB)"
+  echo "RSS: $rss0 kB at run $n_first, $rss1 kB at run $n_last"
   echo "open fds: $fd0 at run $n_first, $fd1 at run $n_last"
 } | tee "$HERE/results/soak.txt"
