@@ -5,10 +5,10 @@
 #include <filesystem>
 #include <iostream>
 
+#include "experiments/atomic_file.h"
 #include "experiments/config.h"
 #include "experiments/experiment.h"
 #include "experiments/runner.h"
-#include "experiments/atomic_file.h"
 #include "experiments/slurm.h"
 #include "experiments/stop_signal.h"
 #include "experiments/sweep_driver.h"
