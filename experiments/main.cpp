@@ -10,6 +10,8 @@
 #include "experiments/runner.h"
 #include "experiments/slurm.h"
 #include "experiments/sweep_driver.h"
+#include "experiments/csv_writer.h"
+#include "experiments/view.h"
 #include "model/hand_model.h"
 #include "model/model_error.h"
 #include "model/urdf_loader.h"
@@ -29,7 +31,10 @@ int plot(const std::string& args) {
 // Everything the command line sets.
 struct Args {
   std::string urdf_path, config_path, out_dir, shard_spec, inertia = "repair";
-  bool uncoupled = false, do_plot = false, slurm = false;
+  bool uncoupled = false, do_plot = false, slurm = false, do_view = false;
+  handsim::ViewOptions view;
+  double view_force_scale_mm_per_N = 0;
+  std::vector<double> view_png_t_s;
   int array_size = 0;
   handsim::SweepOptions sweep;
   handsim::SlurmOptions slurm_opt;
@@ -64,7 +69,23 @@ int doRun(const Args& a) {
   for (const std::string& w : oc.warnings) std::cerr << "handsim: warning: " << w << "\n";
   const std::string plot_cmd = cfg.experiment->plotCommand(out);
   if (a.do_plot && cfg.output.plots && !plot_cmd.empty() && plot(plot_cmd) != 0) return 2;
+  if (a.do_view) std::cout << "view: " << handsim::writeRunView(out).html_path << "\n";
   return oc.ok ? 0 : 3;
+}
+
+// Writes DIR/view.html and the PNGs asked for (headless Chromium).
+int doView(Args a) {
+  a.view.force_scale_m_per_N = a.view_force_scale_mm_per_N * 1e-3;
+  const handsim::ViewSummary v = handsim::writeRunView(a.out_dir, a.view);
+  std::cout << "view: " << v.kind << ", " << v.frames << " frames, " << v.links << " links, " << v.objects
+            << " objects, peak " << v.peak_fn_N << " N at " << v.peak_time_s << ", arrows "
+            << v.force_scale_m_per_N * 1e3 << " mm/N -> " << v.html_path << "\n";
+  for (double t : a.view_png_t_s) {
+    const std::string png = (std::filesystem::path(a.out_dir) / ("view_t" + handsim::formatDouble(t) + ".png")).string();
+    handsim::screenshotView(v.html_path, "t=" + handsim::formatDouble(t), png);
+    std::cout << "png: " << png << "\n";
+  }
+  return 0;
 }
 
 int doSlurm(Args a, bool array_size_given) {
@@ -129,12 +150,18 @@ int main(int argc, char** argv) {
   run_cmd->add_option("CONFIG", a.config_path, "YAML config (or a run's meta.json)")->required();
   run_cmd->add_option("--out", a.out_dir, "Output directory (default: out/<config name>)");
   run_cmd->add_flag("--plot", a.do_plot, "Also make the kind's figures (plots/)");
+  run_cmd->add_flag("--view", a.do_view, "Also write DIR/view.html (handsim view)");
   auto* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep (any kind): DIR/runs/<id>/..., DIR/summary.csv");
   CLI::Option* array_opt = nullptr;
   addSweepOptions(sweep_cmd, a, array_opt);
   auto* merge_cmd = app.add_subcommand("merge", "Join the finished runs of sweep shards into one summary.csv");
   merge_cmd->add_option("DIR", a.merge_dirs, "Sweep output directories")->required();
   merge_cmd->add_option("--out", a.out_dir, "Where to write summary.csv (default: the first DIR)");
+  auto* view_cmd = app.add_subcommand("view", "Write DIR/view.html: a 3-D view of a run folder (hand, objects, contact forces), offline");
+  view_cmd->add_option("DIR", a.out_dir, "Run folder (of `handsim run`, or DIR/runs/<id> of a sweep)")->required();
+  view_cmd->add_option("--force-scale-mm-per-N", a.view_force_scale_mm_per_N, "Arrow length per newton (default: 40 mm at the peak force)")
+      ->check(CLI::PositiveNumber);
+  view_cmd->add_option("--png", a.view_png_t_s, "Also render DIR/view_t<T>.png at time T (s; plan: grasp rank) with headless Chromium");
   // The per-kind programs of earlier releases: `run` does them all now.
   CLI::App* old_cmds[3];
   const char* old_names[3] = {"grasp", "teleop", "tendon"};
@@ -156,6 +183,7 @@ int main(int argc, char** argv) {
     if (*run_cmd) return doRun(a);
     if (*sweep_cmd) return a.slurm ? doSlurm(a, array_opt->count() > 0) : doSweep(a);
     if (*merge_cmd) return doMerge(a);
+    if (*view_cmd) return doView(a);
   } catch (const std::exception& e) {
     std::cerr << "handsim: error: " << e.what() << "\n";
     return 1;

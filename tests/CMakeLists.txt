@@ -21,3 +21,6 @@ add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh ${PRO
 # SIGKILL a real sweep at seeded random moments and resume (tests/crash_safety_test.sh).
 add_test(NAME crash_safety COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crash_safety_test.sh $<TARGET_FILE:handsim_cli> 9)
 set_tests_properties(crash_safety PROPERTIES TIMEOUT 300)
+# handsim view's page in headless Chromium (tests/view_browser_test.sh; 77: no chromium).
+add_test(NAME view_browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:handsim_cli>)
+set_tests_properties(view_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
