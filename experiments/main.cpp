@@ -78,7 +78,7 @@ int doView(Args a) {
   a.view.force_scale_m_per_N = a.view_force_scale_mm_per_N * 1e-3;
   const handsim::ViewSummary v = handsim::writeRunView(a.out_dir, a.view);
   std::cout << "view: " << v.kind << ", " << v.frames << " frames, " << v.links << " links, " << v.objects
-            << " objects, peak " << v.peak_fn_N << " N at " << v.peak_time_s << ", arrows "
+            << " objects, peak " << v.peak_fn_N << " N at t = " << v.peak_time_s << " s, arrows "
             << v.force_scale_m_per_N * 1e3 << " mm/N -> " << v.html_path << "\n";
   for (double t : a.view_png_t_s) {
     const std::string png = (std::filesystem::path(a.out_dir) / ("view_t" + handsim::formatDouble(t) + ".png")).string();

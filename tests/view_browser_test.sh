@@ -5,8 +5,10 @@
 # console.error); at the peak-force sample it shows 2 links, 1 object and 1 contact
 # arrow whose length (measured in the scene graph) equals the trajectory.csv force
 # times the scale; before contact no arrow; a screenshot has hand-coloured pixels
-# where the CSV's fingertip position projects with the page's camera; missing and
-# malformed run folders fail naming the file.
+# where the CSV's fingertip position projects with the page's camera. The mug grasp
+# (kind grasp) at its end: one arrow per contacts.csv row, lengths fn x scale, tails at
+# the rows' object-frame points moved to World. Missing and malformed run folders fail
+# naming the file.
 # Usage: view_browser_test.sh REPO_ROOT HANDSIM   (exit 77: no chromium, skipped;
 # VIEW_TEST_KEEP=DIR keeps the run, the page and the screenshot)
 set -u
@@ -101,6 +103,36 @@ corners = [img[2, 2], img[2, -3]]
 check(not any(hand(c) for c in corners), "the top corners are background, not hand")
 total = sum(1 for v in range(img.shape[0]) for u in range(0, img.shape[1], 4) if hand(img[v, u]))
 check(total > 100, f"{total} hand-coloured pixels (every 4th column)")
+sys.exit(res)
+EOF
+
+# ---- the mug grasp (kind grasp): contacts.csv, in the object frame, at the end -----------------
+"$handsim" run "$root/experiments/configs/barrett_grasp_cylinder.yaml" --out "$tmp/mug" > "$tmp/mug.log" 2>&1 \
+  && "$handsim" view "$tmp/mug" --force-scale-mm-per-N 1 >> "$tmp/mug.log" 2>&1 || { bad "mug grasp run/view"; cat "$tmp/mug.log"; }
+"$chromium" --headless --no-sandbox --use-gl=swiftshader --enable-unsafe-swiftshader --window-size=800,600 \
+  --virtual-time-budget=3000 --dump-dom "file://$tmp/mug/view.html#t=1.5&w=800&h=600" > "$tmp/mug.html" 2> /dev/null
+"$py" - "$tmp" <<'EOF' || fail=1
+import csv, html, json, math, re, sys
+tmp = sys.argv[1]
+dom = open(f"{tmp}/mug.html").read()
+status = html.unescape(re.search(r'<div id="status"[^>]*>(.*?)</div>', dom, re.S).group(1))
+info = json.loads(html.unescape(re.search(r'<pre id="info">(.*?)</pre>', dom, re.S).group(1)))
+rows = [r for r in csv.DictReader(open(f"{tmp}/mug/contacts.csv")) if float(r["time_s"]) == 1.5]
+res = 0
+def check(cond, what):
+    global res
+    print(("ok   " if cond else "FAIL ") + what)
+    res |= 0 if cond else 1
+check(status == "ok" and info["t"] == 1.5, f"mug page at t = {info['t']} s: status {status!r}")
+check(info["links"] == 10 and info["objects"] == 1 and info["arrows"] == len(rows),
+      f"mug: {info['links']} links (10), {info['objects']} objects (1), {info['arrows']} arrows ({len(rows)} rows of contacts.csv)")
+want = sorted(float(r["fn_N"]) * 1e-3 for r in rows)
+err = max(abs(a - b) for a, b in zip(sorted(info["arrow_length_m"]), want))
+check(err <= 1e-9, f"mug arrow lengths = fn x 1 mm/N (max |diff| {err:.3g} m)")
+# the mug: position (0, 30, 57) mm, rpy (0, 90, 0) deg: p_W = Ry(90) p_O + t, Ry(90) (x, y, z) = (z, y, -x)
+p_W = [(float(r["pz_O_m"]), float(r["py_O_m"]) + 0.030, -float(r["px_O_m"]) + 0.057) for r in rows]
+off = max(min(math.dist(p, q) for q in info["arrow_tail_m"]) for p in p_W)
+check(off < 2e-6, f"mug arrow tails at the contacts.csv points moved from the object frame to World (max {off:.2g} m off)")
 sys.exit(res)
 EOF
 
