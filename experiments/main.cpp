@@ -35,6 +35,7 @@ struct Args {
   handsim::ViewOptions view;
   double view_force_scale_mm_per_N = 0;
   std::vector<double> view_png_t_s;
+  bool view_mp4 = false;
   int array_size = 0;
   handsim::SweepOptions sweep;
   handsim::SlurmOptions slurm_opt;
@@ -84,6 +85,11 @@ int doView(Args a) {
     const std::string png = (std::filesystem::path(a.out_dir) / ("view_t" + handsim::formatDouble(t) + ".png")).string();
     handsim::screenshotView(v.html_path, "t=" + handsim::formatDouble(t), png);
     std::cout << "png: " << png << "\n";
+  }
+  if (a.view_mp4) {
+    const std::string mp4 = (std::filesystem::path(a.out_dir) / "view.mp4").string();
+    handsim::recordViewMp4(v.html_path, mp4, std::min(v.frames, 150));
+    std::cout << "mp4: " << mp4 << "\n";
   }
   return 0;
 }
@@ -162,6 +168,7 @@ int main(int argc, char** argv) {
   view_cmd->add_option("--force-scale-mm-per-N", a.view_force_scale_mm_per_N, "Arrow length per newton (default: 40 mm at the peak force)")
       ->check(CLI::PositiveNumber);
   view_cmd->add_option("--png", a.view_png_t_s, "Also render DIR/view_t<T>.png at time T (s; plan: grasp rank) with headless Chromium");
+  view_cmd->add_flag("--mp4", a.view_mp4, "Also render DIR/view.mp4 (6 s, up to 150 frames; headless Chromium + ffmpeg)");
   // The per-kind programs of earlier releases: `run` does them all now.
   CLI::App* old_cmds[3];
   const char* old_names[3] = {"grasp", "teleop", "tendon"};

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <tuple>
+#include <unistd.h>
 
 #include "contact/contact_force.h"
 #include "contact/contact_object.h"
@@ -83,6 +84,13 @@ CsvFile readCsv(const fs::path& path) {
                       " fields, the header has " + std::to_string(f.header.size()));
   }
   return f;
+}
+
+// v with 6 significant digits, as text.
+std::string formatDouble6(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
 }
 
 // Rounds to 6 significant digits: the page's data stays small (µm for a hand).
@@ -461,21 +469,79 @@ ViewSummary writeRunView(const std::string& run_dir, const ViewOptions& opt) {
   return sum;
 }
 
+namespace {
+
+// Standard base64 (RFC 4648) to bytes; stops at '=' or any character outside the alphabet.
+std::string base64Decode(const std::string& in) {
+  static const std::string abc = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  unsigned buf = 0;
+  int bits = 0;
+  for (char ch : in) {
+    const size_t v = abc.find(ch);
+    if (v == std::string::npos) break;
+    buf = (buf << 6) | static_cast<unsigned>(v);
+    bits += 6;
+    if (bits >= 8) out += static_cast<char>((buf >> (bits -= 8)) & 0xff);
+  }
+  return out;
+}
+
+// The headless Chromium command line of the view tests and renders.
+std::string chromiumCommand(int width_px, int height_px) {
+  const char* env = std::getenv("HANDSIM_CHROMIUM");
+  return std::string(env ? env : "chromium") + " --headless --no-sandbox --use-gl=swiftshader --enable-unsafe-swiftshader" +
+         " --hide-scrollbars --window-size=" + std::to_string(width_px) + "," + std::to_string(height_px);
+}
+
+const char* kChromiumHint = "Debian package chromium, installed by scripts/setup.sh; HANDSIM_CHROMIUM names another binary";
+
+}  // namespace
+
+void recordViewMp4(const std::string& html_path, const std::string& mp4_path, int frames, double duration_s, int width_px,
+                   int height_px) {
+  const fs::path tmp = fs::temp_directory_path() / ("handsim_view_" + std::to_string(::getpid()));
+  fs::create_directories(tmp);
+  const std::string url = "file://" + fs::absolute(html_path).string() + "#record=" + std::to_string(frames) +
+                          "&w=" + std::to_string(width_px) + "&h=" + std::to_string(height_px);
+  const std::string dom = (tmp / "dom.html").string();
+  // one browser run renders every frame into the page's #record element
+  const std::string cmd = chromiumCommand(width_px, height_px) + " --virtual-time-budget=60000 --dump-dom '" + url + "' > '" +
+                          dom + "' 2> /dev/null";
+  const std::string text = std::system(cmd.c_str()) == 0 ? readAsset(dom, kChromiumHint) : "";
+  const size_t a = text.find("<pre id=\"record\""), b = text.find("</pre>", a);
+  if (a == std::string::npos || b == std::string::npos) throw ViewError(html_path + ": headless Chromium rendered no frames (" + kChromiumHint + ")");
+  // data:image/png;base64,... one a line -> f0000.png ...
+  std::istringstream lines(text.substr(a, b - a));
+  std::string line;
+  int n = 0;
+  for (; std::getline(lines, line);) {
+    const size_t c = line.find("base64,");
+    if (c == std::string::npos) continue;
+    char name[32];
+    std::snprintf(name, sizeof name, "f%04d.png", n++);
+    std::ofstream((tmp / name).string(), std::ios::binary) << base64Decode(line.substr(c + 7));
+  }
+  const std::string fps = formatDouble6(n / duration_s);
+  const std::string enc = "ffmpeg -y -loglevel error -framerate " + fps + " -i '" + (tmp / "f%04d.png").string() +
+                          "' -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" + mp4_path + "'";
+  const int rc = n > 0 ? std::system(enc.c_str()) : 1;
+  fs::remove_all(tmp);
+  if (rc != 0 || !fs::exists(mp4_path))
+    throw ViewError(mp4_path + ": ffmpeg did not write it from " + std::to_string(n) + " frames (Debian package ffmpeg, installed by scripts/setup.sh)");
+}
+
 void screenshotView(const std::string& html_path, const std::string& fragment, const std::string& png_path,
                     int width_px, int height_px) {
-  const char* env = std::getenv("HANDSIM_CHROMIUM");
-  const std::string chromium = env ? env : "chromium";
-  const std::string url = "file://" + fs::absolute(html_path).string() + (fragment.empty() ? "" : "#" + fragment);
-  const std::string cmd = chromium + " --headless --no-sandbox --use-gl=swiftshader --enable-unsafe-swiftshader" +
-                          " --hide-scrollbars --window-size=" + std::to_string(width_px) + "," + std::to_string(height_px) +
-                          " --virtual-time-budget=5000 --screenshot='" + fs::absolute(png_path).string() + "' '" + url +
-                          "' > /dev/null 2>&1";
+  const std::string url = "file://" + fs::absolute(html_path).string() + "#" + (fragment.empty() ? "" : fragment + "&") +
+                          "w=" + std::to_string(width_px) + "&h=" + std::to_string(height_px);
+  const std::string cmd = chromiumCommand(width_px, height_px) + " --virtual-time-budget=5000 --screenshot='" +
+                          fs::absolute(png_path).string() + "' '" + url + "' > /dev/null 2>&1";
   std::error_code ec;
   fs::remove(png_path, ec);
   const int rc = std::system(cmd.c_str());
   if (rc != 0 || !fs::exists(png_path))
-    throw ViewError(png_path + ": headless Chromium did not write it (`" + chromium +
-                    "`: Debian package chromium, installed by scripts/setup.sh; set HANDSIM_CHROMIUM to another binary)");
+    throw ViewError(png_path + ": headless Chromium did not write it (" + kChromiumHint + ")");
 }
 
 }  // namespace handsim

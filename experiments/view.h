@@ -44,4 +44,10 @@ ViewSummary writeRunView(const std::string& run_dir, const ViewOptions& options 
 void screenshotView(const std::string& html_path, const std::string& fragment, const std::string& png_path,
                     int width_px = 1024, int height_px = 768);
 
+/// Renders frames of a view.html (evenly spaced in time) with headless Chromium
+/// and encodes them with ffmpeg into an H.264 MP4 of duration_s seconds.
+/// Throws ViewError when Chromium or ffmpeg is missing or fails.
+void recordViewMp4(const std::string& html_path, const std::string& mp4_path, int frames, double duration_s = 6,
+                   int width_px = 1024, int height_px = 768);
+
 }  // namespace handsim

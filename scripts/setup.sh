@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages handsim needs (idempotent: only what is missing),
-# plus any packages given as arguments (e.g. the fuzzing toolchain). libjs-three and
-# chromium: `handsim view` (three.js inlined into view.html; PNGs and the browser test).
+# plus any packages given as arguments (e.g. the fuzzing toolchain). libjs-three,
+# chromium, ffmpeg: `handsim view` (three.js inlined into view.html; PNGs and the browser
+# test; --mp4).
 set -euo pipefail
 pkgs=(cmake g++ make libsimbody-dev libeigen3-dev libsundials-dev liburdfdom-dev
       libyaml-cpp-dev libcli11-dev nlohmann-json3-dev libgtest-dev libqhull-dev libbenchmark-dev
-      python3-matplotlib bc libjs-three chromium "$@")
+      python3-matplotlib bc libjs-three chromium ffmpeg "$@")
 missing=()
 for p in "${pkgs[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
