@@ -167,7 +167,8 @@ int main(int argc, char** argv) {
   view_cmd->add_option("DIR", a.out_dir, "Run folder (of `handsim run`, or DIR/runs/<id> of a sweep)")->required();
   view_cmd->add_option("--force-scale-mm-per-N", a.view_force_scale_mm_per_N, "Arrow length per newton (default: 40 mm at the peak force)")
       ->check(CLI::PositiveNumber);
-  view_cmd->add_option("--png", a.view_png_t_s, "Also render DIR/view_t<T>.png at time T (s; plan: grasp rank) with headless Chromium");
+  view_cmd->add_option("--png", a.view_png_t_s, "Also render DIR/view_t<T>.png at time T (s; plan: grasp rank) with headless Chromium (repeatable)")
+      ->expected(1);
   view_cmd->add_flag("--mp4", a.view_mp4, "Also render DIR/view.mp4 (6 s, up to 150 frames; headless Chromium + ffmpeg)");
   // The per-kind programs of earlier releases: `run` does them all now.
   CLI::App* old_cmds[3];

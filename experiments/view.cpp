@@ -54,6 +54,7 @@ struct CsvFile {
   }
 };
 
+// The fields of one CSV line (a quoted field may hold commas).
 std::vector<std::string> splitCsvLine(const std::string& line) {
   std::vector<std::string> out(1);
   bool quoted = false;
@@ -199,6 +200,7 @@ struct ViewModel {
   std::vector<std::string> pair_names;  // trajectory.csv's <pair>_fn_N prefixes, pair order
 };
 
+// Builds the run's hand as its kind does, finalized. Throws ConfigError / ModelError.
 ViewModel buildViewModel(const Config& cfg) {
   ViewModel vm;
   vm.desc = handDescription(cfg);
@@ -267,6 +269,12 @@ long peakRow(const CsvFile& csv, const std::vector<int>& fn_cols) {
   return best;
 }
 
+// dir/<stem>.csv, or the <stem>.partial.csv of a failed run when only that exists.
+fs::path completeOrPartial(const fs::path& dir, const std::string& stem) {
+  const fs::path partial = dir / (stem + ".partial.csv");
+  return !fs::exists(dir / (stem + ".csv")) && fs::exists(partial) ? partial : dir / (stem + ".csv");
+}
+
 // Trajectory, grasp, teleop, tendon: FK at every drawn row; trajectory contacts from the fn columns.
 void trajectoryFrames(const ViewModel& vm, const CsvFile& csv, const ViewOptions& opt, ViewData& out,
                       std::vector<size_t>& rows) {
@@ -301,8 +309,7 @@ void trajectoryFrames(const ViewModel& vm, const CsvFile& csv, const ViewOptions
 
 // Grasp kind: contacts.csv (object frame: p_O, inward n_O, fn_N) onto the frame nearest in time.
 void graspArrows(const fs::path& dir, const Config& cfg, ViewData& out) {
-  const fs::path contacts_file = dir / "contacts.csv";
-  const CsvFile c = readCsv(fs::exists(contacts_file) ? contacts_file : dir / "contacts.partial.csv");
+  const CsvFile c = readCsv(completeOrPartial(dir, "contacts"));
   const char* names[] = {"time_s", "px_O_m", "py_O_m", "pz_O_m", "nx_O", "ny_O", "nz_O", "fn_N"};
   int col[8];
   for (int i = 0; i < 8; ++i)
@@ -362,7 +369,7 @@ fs::path trajectoryFile(const fs::path& dir) {
       throw ViewError((dir / "meta.json").string() + ": not valid JSON (" + e.what() + ")");
     }
   }
-  return fs::exists(dir / "trajectory.csv") ? dir / "trajectory.csv" : dir / "trajectory.partial.csv";
+  return completeOrPartial(dir, "trajectory");
 }
 
 // Largest |fn| of all frames and the frame's time.

@@ -38,9 +38,9 @@ struct ViewSummary {
 /// missing joint column, no three.js) and ConfigError from the config loader.
 ViewSummary writeRunView(const std::string& run_dir, const ViewOptions& options = {});
 
-/// Renders url (a view.html, with #t=... to pick the time) with headless
-/// Chromium to a PNG of width x height pixels. Throws ViewError when Chromium
-/// is missing or fails.
+/// Renders a view.html with headless Chromium to a PNG of width x height pixels;
+/// `fragment` picks what the page shows (e.g. "t=0.1", "t=1&dir=1,0,1"). Throws
+/// ViewError when Chromium is missing or fails.
 void screenshotView(const std::string& html_path, const std::string& fragment, const std::string& png_path,
                     int width_px = 1024, int height_px = 768);
 

@@ -146,4 +146,7 @@ cp -r "$tmp/run" "$tmp/bad"
 sed -i '5s/^[^,]*,/oops,/' "$tmp/bad/trajectory.csv"
 out=$("$handsim" view "$tmp/bad" 2>&1) && bad "a malformed trajectory.csv succeeded" \
   || { echo "$out" | grep -q "trajectory.csv:5: column time_s" && ok "malformed row: $out" || bad "malformed row: $out"; }
+cp -r "$tmp/mug" "$tmp/nocontacts" && rm "$tmp/nocontacts/contacts.csv"
+out=$("$handsim" view "$tmp/nocontacts" 2>&1) && bad "a grasp run without contacts.csv succeeded" \
+  || { echo "$out" | grep -q "nocontacts/contacts.csv: cannot read" && ok "no contacts.csv: named" || bad "no contacts.csv: $out"; }
 exit $fail
