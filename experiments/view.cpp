@@ -190,6 +190,7 @@ struct ViewData {
   std::vector<int> drawn_links;  // indices into model.links() of the links with geometry
   std::vector<Frame> frames;
   std::string warning;           // shown on the page (e.g. free objects drawn at their initial pose)
+  json extra_objects = json::array();  // objects a kind places itself (the tendon kind's cylinder)
 };
 
 // The model a kind builds from the config (plan: the hand frame is World); contacts of a trajectory run.
@@ -357,6 +358,34 @@ void planFrames(const fs::path& dir, const Config& cfg, const ViewModel& vm, Vie
   if (out.frames.empty()) throw ViewError(g.path + ": no grasps (the planner kept none)");
 }
 
+// Tendon kind: the cylinder of tendon_grasp.json, and per phalanx an arrow at its point of application
+// (<finger>_phalanx<i>_p_*_W_m) along its inner-face normal +z of <finger>_link<i> (force on the cylinder).
+void tendonExtras(const fs::path& dir, const HandModel& model, const CsvFile& csv, const std::vector<size_t>& rows,
+                  ViewData& out) {
+  std::ifstream in(dir / "tendon_grasp.json");
+  const json j = in ? json::parse(in, nullptr, false) : json();
+  if (j.is_object() && j.contains("cylinder")) {
+    const json& c = j["cylinder"];
+    const json pose = {c["p_WO_m"][0], c["p_WO_m"][1], c["p_WO_m"][2], c["q_WO_xyzw"][0], c["q_WO_xyzw"][1], c["q_WO_xyzw"][2], c["q_WO_xyzw"][3]};
+    const json part = {{"type", "cylinder"}, {"radius", c["radius_m"]}, {"length", c["length_m"]}, {"pose", {0, 0, 0, 0, 0, 0, 1}}};
+    out.extra_objects.push_back({{"name", "cylinder"}, {"shape", "cylinder"}, {"fixed", true}, {"pose", pose}, {"parts", {part}}});
+  }
+  // columns <finger>_phalanx<i>_fn_N -> (finger, i): the drawn link and the columns of its force and point
+  for (const std::string& h : csv.header) {
+    const size_t at = h.find("_phalanx");
+    if (at == std::string::npos || h.size() < 5 || h.compare(h.size() - 5, 5, "_fn_N") != 0) continue;
+    const std::string stem = h.substr(0, h.size() - 5), link = h.substr(0, at) + "_link" + h.substr(at + 8, h.size() - 5 - at - 8);
+    const int fn = csv.col(h), px = csv.col(stem + "_p_x_W_m"), py = csv.col(stem + "_p_y_W_m"), pz = csv.col(stem + "_p_z_W_m");
+    auto drawn = std::find_if(out.drawn_links.begin(), out.drawn_links.end(), [&](int l) { return model.links()[l].name == link; });
+    if (px < 0 || py < 0 || pz < 0 || drawn == out.drawn_links.end()) continue;
+    const size_t li = static_cast<size_t>(drawn - out.drawn_links.begin());
+    for (size_t k = 0; k < rows.size(); ++k)
+      if (const double f = csv.num(rows[k], fn); f != 0)
+        out.frames[k].arrows.push_back({SimTK::Vec3(csv.num(rows[k], px), csv.num(rows[k], py), csv.num(rows[k], pz)),
+                                        out.frames[k].X_WL[li].R().z(), f, stem});
+  }
+}
+
 // The trajectory file a run wrote: meta.json's name for it (trajectory.partial.csv if it failed).
 fs::path trajectoryFile(const fs::path& dir) {
   std::ifstream in(dir / "meta.json");
@@ -393,6 +422,7 @@ json viewJson(const ViewData& d, const HandModel& model, const Config& cfg, cons
   }
   json objects = json::array();
   for (const ObjectConfig& o : cfg.objects) objects.push_back(objectJson(o, 0.2));
+  for (const json& o : d.extra_objects) objects.push_back(o);
   json frames = json::array();
   for (const Frame& f : d.frames) {
     json poses = json::array(), arrows = json::array();
@@ -460,6 +490,7 @@ ViewSummary writeRunView(const std::string& run_dir, const ViewOptions& opt) {
     if (csv.rows.empty()) throw ViewError(csv.path + ": no samples");
     trajectoryFrames(vm, csv, opt, d, rows);
     if (cfg.kind == "grasp") graspArrows(dir, cfg, d);
+    if (cfg.kind == "tendon") tendonExtras(dir, *vm.model, csv, rows, d);
   }
   for (const ObjectConfig& o : cfg.objects)
     if (!o.fixed) d.warning = "free objects are drawn at their initial pose (the run does not record their motion)";
@@ -467,7 +498,7 @@ ViewSummary writeRunView(const std::string& run_dir, const ViewOptions& opt) {
   sum.kind = cfg.kind;
   sum.frames = static_cast<int>(d.frames.size());
   sum.links = static_cast<int>(d.drawn_links.size());
-  sum.objects = static_cast<int>(cfg.objects.size());
+  sum.objects = static_cast<int>(cfg.objects.size() + d.extra_objects.size());
   std::tie(sum.peak_fn_N, sum.peak_time_s) = peakForce(d);
   sum.force_scale_m_per_N = opt.force_scale_m_per_N > 0 ? opt.force_scale_m_per_N : sum.peak_fn_N > 0 ? 0.04 / sum.peak_fn_N : 0.0;
   sum.html_path = (dir / "view.html").string();

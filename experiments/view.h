@@ -3,8 +3,9 @@
 // hulls) posed per sample by forward kinematics of the run's own model (its
 // config.yaml) at the joint columns of trajectory.csv, the objects of the
 // config, and contact points with normal-force arrows (trajectory kind: the
-// <pair>_fn_N columns; grasp kind: contacts.csv, in the object frame; plan
-// kind: one frame per ranked grasp of grasps.csv). three.js (Debian
+// <pair>_fn_N columns; grasp kind: contacts.csv, in the object frame; tendon
+// kind: the phalanx forces and tendon_grasp.json's cylinder; plan kind: one
+// frame per ranked grasp of grasps.csv). three.js (Debian
 // libjs-three, r111) and its OrbitControls are inlined: the page needs no
 // network. The page template is experiments/view_template.html.
 #pragma once

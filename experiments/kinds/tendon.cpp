@@ -352,6 +352,10 @@ void TendonRun::finish(const SimTK::State* final_state, RunResults& out) {
   j["moment_arms_m"] = stdv(finger.tendon_moment_arm_m);
   j["spring_stiffness_Nm_per_rad"] = stdv(finger.spring_stiffness_Nm_per_rad);
   j["contact_points"] = contacts->numPoints();
+  // the cylinder as placed (drawn by handsim view): pose X_WO as position and quaternion (x, y, z, w)
+  const SimTK::Quaternion q_WO = X_WO.R().convertRotationToQuaternion();
+  j["cylinder"] = {{"radius_m", tc->cylinder.radius_m}, {"length_m", tc->cylinder.length_m},
+                   {"p_WO_m", {X_WO.p()[0], X_WO.p()[1], X_WO.p()[2]}}, {"q_WO_xyzw", {q_WO[1], q_WO[2], q_WO[3], q_WO[0]}}};
   j["fingers"] = fingers;
   j["grasp_frictionless"] = qualityJson(g0);
   j["grasp_mu"] = tc->grasp_mu;
