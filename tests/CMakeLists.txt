@@ -24,3 +24,6 @@ set_tests_properties(crash_safety PROPERTIES TIMEOUT 300)
 # SIGINT a real run and SIGTERM a real sweep, then resume (tests/signal_resume_test.sh).
 add_test(NAME signal_resume COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/signal_resume_test.sh $<TARGET_FILE:handsim_cli>)
 set_tests_properties(signal_resume PROPERTIES TIMEOUT 120)
+# handsim view's page in headless Chromium (tests/view_browser_test.sh; 77: no chromium).
+add_test(NAME view_browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:handsim_cli>)
+set_tests_properties(view_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
