@@ -67,7 +67,7 @@ Section<ControllerConfig> controllerSection() {
   mismatch.num("mass_scale", &MismatchConfig::mass_scale, 1, Check::Positive)
       .num("length_scale", &MismatchConfig::length_scale, 1, Check::Positive);
   Section<K> s;
-  s.choice("kind", &K::kind, "joint_ct", {"joint_ct", "ik_cartesian", "task_space", "jacobian_transpose", "none"})
+  s.choice("kind", &K::kind, "joint_ct", {"joint_ct", "ik_cartesian", "task_space", "jacobian_transpose", "impedance", "none"})
       .optNum("omega_n_rad_per_s", &K::omega_n_rad_per_s, Check::Positive)
       .num("zeta", &K::zeta, 1, Check::Positive)
       .perJoint("kp", &K::kp)
@@ -77,6 +77,9 @@ Section<ControllerConfig> controllerSection() {
       .numbers("stiffness_N_per_m", &K::stiffness_N_per_m, {}, 1, 0, Check::NonNegative)
       .numbers("damping_N_s_per_m", &K::damping_N_s_per_m, {}, 1, 0, Check::NonNegative)
       .num("joint_damping_Nms", &K::joint_damping_Nms, 0, Check::NonNegative)
+      .numbers("inertia_kg", &K::inertia_kg, {}, 1, 0, Check::Positive)
+      .numbers("force_gain", &K::force_gain, {}, 1, 0, Check::NonNegative)
+      .vec3("tip_force_W_N", &K::tip_force_W_N, {0, 0, 0})
       .choice("reference", &K::reference, "exponential", {"exponential", "step", "quintic"})
       .num("time_constant_s", &K::time_constant_s, 0.1, Check::Positive)
       .num("move_time_s", &K::move_time_s, 1.0, Check::Positive)
@@ -93,17 +96,22 @@ Section<ControllerConfig> controllerSection() {
     if (c.effort_limit == "values" && c.effort_limit_Nm.empty())
       r.fail(n, p + ".effort_limit_Nm", "required when effort_limit is 'values'");
     // each gain key belongs to the controller kinds that use it
-    const bool task = c.kind == "task_space", jt = c.kind == "jacobian_transpose";
+    const bool task = c.kind == "task_space", jt = c.kind == "jacobian_transpose", imp = c.kind == "impedance";
     for (const char* k : {"kp", "kd"})
-      if (n[k] && (task || jt))
+      if (n[k] && (task || jt || imp))
         r.fail(n[k], p + "." + k, std::string("joint gains (1/s², 1/s); kind '") + c.kind + "' takes " +
                                       (task ? "task_kp_per_s2 / task_kd_per_s" : "stiffness_N_per_m / damping_N_s_per_m") + " per task axis");
     for (const char* k : {"task_kp_per_s2", "task_kd_per_s"})
       if (n[k] && !task) r.fail(n[k], p + "." + k, "only for kind 'task_space' (kind is '" + c.kind + "')");
-    for (const char* k : {"stiffness_N_per_m", "damping_N_s_per_m", "joint_damping_Nms"})
-      if (n[k] && !jt) r.fail(n[k], p + "." + k, "only for kind 'jacobian_transpose' (kind is '" + c.kind + "')");
-    if (n["null_space_damping_Nms"] && !task)
-      r.fail(n["null_space_damping_Nms"], p + ".null_space_damping_Nms", "only for kind 'task_space' (kind is '" + c.kind + "')");
+    for (const char* k : {"stiffness_N_per_m", "damping_N_s_per_m"})
+      if (n[k] && !jt && !imp)
+        r.fail(n[k], p + "." + k, "only for kinds 'jacobian_transpose' and 'impedance' (kind is '" + c.kind + "')");
+    if (n["joint_damping_Nms"] && !jt)
+      r.fail(n["joint_damping_Nms"], p + ".joint_damping_Nms", "only for kind 'jacobian_transpose' (kind is '" + c.kind + "')");
+    for (const char* k : {"inertia_kg", "force_gain", "tip_force_W_N"})
+      if (n[k] && !imp) r.fail(n[k], p + "." + k, "only for kind 'impedance' (kind is '" + c.kind + "')");
+    if (n["null_space_damping_Nms"] && !task && !imp)
+      r.fail(n["null_space_damping_Nms"], p + ".null_space_damping_Nms", "only for kinds 'task_space' and 'impedance' (kind is '" + c.kind + "')");
     const bool joint = c.kind == "joint_ct", none = c.kind == "none";
     if (n["targets_deg"] && !joint)
       r.fail(n["targets_deg"], p + ".targets_deg", "joint targets are for kind 'joint_ct' (kind is '" + c.kind + "'; Cartesian kinds take target_mm)");
@@ -112,13 +120,14 @@ Section<ControllerConfig> controllerSection() {
     for (const char* k : {"omega_n_rad_per_s", "zeta", "kp", "kd", "reference", "time_constant_s", "move_time_s",
                           "effort_limit", "effort_limit_Nm", "mismatch"})
       if (n[k] && none) r.fail(n[k], p + "." + k, "not used by controller kind 'none'");
-    if (n["omega_n_rad_per_s"] && jt)
-      r.fail(n["omega_n_rad_per_s"], p + ".omega_n_rad_per_s", "kind 'jacobian_transpose' takes stiffness_N_per_m / damping_N_s_per_m");
+    if (n["omega_n_rad_per_s"] && (jt || imp))
+      r.fail(n["omega_n_rad_per_s"], p + ".omega_n_rad_per_s", "kind '" + c.kind + "' takes stiffness_N_per_m / damping_N_s_per_m");
   });
   // the defaults of other controller kinds' keys are not recorded
   s.prune([](const K& c) {
     std::vector<std::string> drop;
-    if (c.kind != "task_space") drop.push_back("null_space_damping_Nms");
+    if (c.kind != "task_space" && c.kind != "impedance") drop.push_back("null_space_damping_Nms");
+    if (c.kind != "impedance") drop.push_back("tip_force_W_N");
     if (c.kind != "jacobian_transpose") drop.push_back("joint_damping_Nms");
     if (c.kind != "joint_ct") drop.push_back("targets_deg");
     if (c.kind == "none")

@@ -66,12 +66,15 @@ struct MismatchConfig {
 };
 
 struct ControllerConfig {
-  std::string kind = "joint_ct";    ///< joint_ct | ik_cartesian | task_space | jacobian_transpose | none
+  std::string kind = "joint_ct";    ///< joint_ct | ik_cartesian | task_space | jacobian_transpose | impedance | none
   std::optional<double> omega_n_rad_per_s;  ///< with zeta: Kp = ωn², Kd = 2ζωn (joint or task axes)
   double zeta = 1.0;
   PerJoint kp, kd;                  ///< joint gains 1/s², 1/s (joint_ct, ik_cartesian)
   std::vector<double> task_kp_per_s2, task_kd_per_s;  ///< task_space: per task axis (one value: all axes)
-  std::vector<double> stiffness_N_per_m, damping_N_s_per_m;  ///< jacobian_transpose: per task axis
+  std::vector<double> stiffness_N_per_m, damping_N_s_per_m;  ///< jacobian_transpose, impedance: per task axis
+  std::vector<double> inertia_kg;   ///< impedance: M_d per task axis (empty: no inertia shaping)
+  std::vector<double> force_gain;   ///< impedance: force-error gain kf per task axis (empty: 0)
+  Vec3d tip_force_W_N{0, 0, 0};     ///< impedance: desired force of the tip on the environment (World, N)
   double joint_damping_Nms = 0;     ///< jacobian_transpose: joint damping c
   std::string reference = "exponential";  ///< exponential | step | quintic
   double time_constant_s = 0.1;     ///< exponential T ([Barrett2013] eq. 17)
@@ -80,7 +83,7 @@ struct ControllerConfig {
   std::optional<TargetConfig> target;         ///< config: target_mm {link, xyz}
   std::string effort_limit = "none";        ///< none | urdf | values
   PerJoint effort_limit_Nm;
-  double null_space_damping_Nms = 0;        ///< task_space: null-space damping c
+  double null_space_damping_Nms = 0;        ///< task_space, impedance: null-space damping c
   MismatchConfig mismatch;
 };
 

@@ -4,6 +4,7 @@
 
 #include "control/computed_torque.h"
 #include "control/finger_ik.h"
+#include "control/impedance_control.h"
 #include "control/task_space_control.h"
 #include "experiments/experiment.h"
 #include "experiments/config_reader.h"
@@ -14,6 +15,8 @@
 namespace handsim {
 
 namespace {
+
+constexpr double kForceBand = 0.01;  // force settling band: 1 % of F_d
 
 std::string fingerOf(const std::string& tip_link) {
   const std::string suffix = "_tip";
@@ -82,6 +85,9 @@ struct TrajectoryRun : ExperimentRun {
   std::string integrator;                 // cfg.integrator.name (which extremes are located)
   std::vector<double> err, qa, tip_err, fn;
   std::vector<long> saturated_samples;    // per actuated joint: samples at its torque limit
+  double force_target_N = NAN;            // impedance: |F_d| (force metrics when > 0)
+  double fn_final_N = NAN;                // Σ Fn at the last sample
+  double fn_last_outside_s = 0;           // last sample with |Σ Fn - F_d| > kForceBand F_d
 
   const HandModel& model() const override { return *plant; }
   SimTK::State& state() override { return s0; }
@@ -97,6 +103,36 @@ EventFunctions TrajectoryRun::events() const {
   if (!contacts) return {};
   MetricsAccumulator* acc = metrics.get();
   return contacts->eventFunctionsWithForceMonitor([acc](double t_s, int, double fn_N) { acc->addForce(t_s, fn_N); });
+}
+
+// The force the controlled link exerts on the objects, as the contact model computes it
+// (an ideal sensor: no noise, no delay). No contacts: always zero.
+TipForceSensor contactForceSensor(const TrajectoryRun& run, const std::string& link) {
+  if (!run.contacts) return [](const SimTK::State&) { return SimTK::Vec3(0); };
+  std::vector<std::string> on_link;
+  for (const auto& p : run.contacts->points())
+    if (p.link == link) on_link.push_back(p.name);
+  const ContactModel* contacts = run.contacts.get();
+  return [contacts, on_link](const SimTK::State& s) {
+    SimTK::Vec3 F_Tip_W(0);
+    for (const ContactReport& r : contacts->report(s))
+      if (std::find(on_link.begin(), on_link.end(), r.point) != on_link.end()) F_Tip_W -= r.F_Hand_W;
+    return F_Tip_W;
+  };
+}
+
+HandController* addImpedance(const Config& cfg, TrajectoryRun& run, const StationTask& task,
+                             std::shared_ptr<const CartesianReference> path, const ControllerOptions& copt) {
+  const ControllerConfig& k = cfg.controller;
+  ImpedanceGains g;
+  g.stiffness_N_per_m = k.stiffness_N_per_m;
+  g.damping_Ns_per_m = k.damping_N_s_per_m;
+  g.inertia_kg = k.inertia_kg;
+  g.force_gain = k.force_gain;
+  g.F_Tip_W_desired = toVec3(k.tip_force_W_N);
+  g.null_damping_Nms = k.null_space_damping_Nms;
+  run.force_target_N = toVec3(k.tip_force_W_N).norm();
+  return &addCartesianImpedance(*run.plant, task, std::move(path), g, contactForceSensor(run, task.link), copt);
 }
 
 HandController* addCartesianController(const Config& cfg, TrajectoryRun& run, const JointGains& gains,
@@ -128,7 +164,8 @@ HandController* addCartesianController(const Config& cfg, TrajectoryRun& run, co
     return &addTaskSpaceComputedTorque(model, task, path, g, copt);
   }
   if (k.stiffness_N_per_m.empty() || k.damping_N_s_per_m.empty())
-    configFail(cfg, "controller", "kind jacobian_transpose: give stiffness_N_per_m and damping_N_s_per_m (per task axis)");
+    configFail(cfg, "controller", "kind " + k.kind + ": give stiffness_N_per_m and damping_N_s_per_m (per task axis)");
+  if (k.kind == "impedance") return addImpedance(cfg, run, task, path, copt);
   JacobianTransposeGains g;
   g.stiffness_N_per_m = k.stiffness_N_per_m;
   g.damping_Ns_per_m = k.damping_N_s_per_m;
@@ -140,7 +177,7 @@ JointGains jointGains(const Config& cfg, const TrajectoryRun& run) {
   const ControllerConfig& k = cfg.controller;
   if (k.omega_n_rad_per_s) return uniformGains(static_cast<int>(run.actuated.size()), *k.omega_n_rad_per_s, k.zeta);
   JointGains gains;
-  if (k.kind == "task_space" || k.kind == "jacobian_transpose") return gains;  // task-axis gains instead
+  if (k.kind == "task_space" || k.kind == "jacobian_transpose" || k.kind == "impedance") return gains;  // task-axis gains instead
   if (k.kp.empty() || k.kd.empty()) configFail(cfg, "controller", "give omega_n_rad_per_s (and zeta), or kp and kd");
   for (const auto& n : run.actuated) {
     gains.kp_per_s2.push_back(perJointValue(cfg, k.kp, "controller.kp", n, run.actuated, NAN));
@@ -304,6 +341,23 @@ void TrajectoryRun::sample(const SimTK::State& s, double* row) {
     }
   }
   metrics->add(s.getTime(), err, qa, tip_err, fn, saturated);
+  if (force_target_N > 0) {
+    fn_final_N = 0;
+    for (double f : fn) fn_final_N += f;
+    if (std::abs(fn_final_N - force_target_N) > kForceBand * force_target_N) fn_last_outside_s = s.getTime();
+  }
+}
+
+// Force tracking: F_d, the final Σ Fn and its error, the overshoot of the located peak
+// past F_d, and the time after which Σ Fn stays within kForceBand of F_d (NaN: never).
+void addForceMetrics(const TrajectoryRun& run, const RunMetrics& m, double end_s, RunResults& out) {
+  const double fd = run.force_target_N;
+  const auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
+  out.metrics["fn_target_N"] = fd;
+  out.metrics["fn_final_N"] = num(run.fn_final_N);
+  out.metrics["fn_final_error_pct"] = num(100 * std::abs(run.fn_final_N - fd) / fd);
+  out.metrics["fn_overshoot_pct"] = num(100 * std::max(0.0, m.peak_fn_N - fd) / fd);
+  out.metrics["fn_settling_1pct_s"] = num(run.fn_last_outside_s < end_s ? run.fn_last_outside_s : NAN);
 }
 
 void TrajectoryRun::finish(const SimTK::State* final_state, RunResults& out) {
@@ -316,6 +370,7 @@ void TrajectoryRun::finish(const SimTK::State* final_state, RunResults& out) {
   const auto values = metricValues(m);
   for (size_t i = 0; i < names.size(); ++i)
     out.metrics[names[i]] = std::isfinite(values[i]) ? nlohmann::ordered_json(values[i]) : nlohmann::ordered_json(nullptr);
+  if (force_target_N > 0) addForceMetrics(*this, m, final_state ? final_state->getTime() : NAN, out);
   if (controller) {
     // samples with the joint at its torque limit (the integrator's own evaluations are not counted:
     // they differ between integrators and are not part of the trajectory)

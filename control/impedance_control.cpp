@@ -1,0 +1,211 @@
+#include "control/impedance_control.h"
+
+#include <cmath>
+#include <stdexcept>
+
+namespace handsim {
+
+namespace {
+
+// J_a = P J S (k x na) from Simbody's station Jacobian J (3 x nu).
+void taskJacobian(const SimTK::Matrix& J, const ActuationMap& map, const Eigen::MatrixXd& P, Eigen::MatrixXd& Ja) {
+  Eigen::Matrix<double, 3, Eigen::Dynamic> JS = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, map.na());
+  for (int u = 0; u < map.nu(); ++u) {
+    const int a = map.act_of_u[u];
+    if (a < 0) continue;
+    for (int r = 0; r < 3; ++r) JS(r, a) += J(r, u) * map.mult_of_u[u];
+  }
+  Ja.noalias() = P * JS;
+}
+
+// One value per task axis from `given` (1 entry: all k axes; k entries: one per axis).
+std::vector<double> perAxis(const std::vector<double>& given, int k, const std::string& what, const std::string& name,
+                            bool positive) {
+  if (given.size() != 1 && given.size() != static_cast<size_t>(k))
+    throw std::invalid_argument(what + ": " + name + " has " + std::to_string(given.size()) +
+                                " entries, expected 1 (all task axes) or " + std::to_string(k) + " (one per task axis)");
+  std::vector<double> out = given.size() == 1 ? std::vector<double>(k, given.front()) : given;
+  for (int i = 0; i < k; ++i)
+    if (!std::isfinite(out[i]) || out[i] < 0 || (positive && out[i] == 0))
+      throw std::invalid_argument(what + ": " + name + " of task axis " + std::to_string(i) + " must be finite and " +
+                                  (positive ? "> 0" : ">= 0") + ", got " + std::to_string(out[i]));
+  return out;
+}
+
+Eigen::Vector3d eig(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v[2]); }
+
+}  // namespace
+
+CartesianImpedance::CartesianImpedance(const HandModel& plant, const StationTask& task,
+                                       std::shared_ptr<const CartesianReference> reference,
+                                       const ImpedanceGains& gains, TipForceSensor sensor,
+                                       const ControllerOptions& options)
+    : HandController(plant, options), task_(task), reference_(std::move(reference)), gains_(gains),
+      sensor_(std::move(sensor)) {
+  const std::string what = "CartesianImpedance on '" + task.link + "'";
+  if (!reference_) throw std::invalid_argument(what + ": no reference");
+  const int k = static_cast<int>(task.axes_W.size());
+  if (k < 1 || k > 3) throw std::invalid_argument(what + ": expected 1 to 3 task axes, got " + std::to_string(k));
+  P_.resize(k, 3);
+  for (int i = 0; i < k; ++i) P_.row(i) = eig(task.axes_W[i]).transpose();
+  if (!(P_ * P_.transpose()).isApprox(Eigen::MatrixXd::Identity(k, k), 1e-9))
+    throw std::invalid_argument(what + ": task axes must be orthonormal");
+  K_ = perAxis(gains.stiffness_N_per_m, k, what, "stiffness (N/m)", false);
+  B_ = perAxis(gains.damping_Ns_per_m, k, what, "damping (N s/m)", false);
+  shaped_ = !gains.inertia_kg.empty();
+  M_ = shaped_ ? perAxis(gains.inertia_kg, k, what, "inertia (kg)", true) : std::vector<double>(k, 0.0);
+  kf_ = gains.force_gain.empty() ? std::vector<double>(k, 0.0) : perAxis(gains.force_gain, k, what, "force gain", false);
+  const Eigen::VectorXd Fd = P_ * eig(gains.F_Tip_W_desired);
+  if (!Fd.allFinite()) throw std::invalid_argument(what + ": desired force must be finite");
+  Fd_.assign(Fd.data(), Fd.data() + k);
+  bool needs_sensor = shaped_;
+  for (double g : kf_) needs_sensor = needs_sensor || g != 0;
+  if (needs_sensor && !sensor_)
+    throw std::invalid_argument(what + ": inertia shaping and force gains need a force sensor");
+  if (!std::isfinite(gains.null_damping_Nms) || gains.null_damping_Nms < 0)
+    throw std::invalid_argument(what + ": null-space damping must be finite and >= 0");
+  const LinkInfo& li = controllerModel().copy().link(task.link);
+  mobod_ = li.mobod;
+  p_B_ = li.X_BL * task.p_L;
+}
+
+double CartesianImpedance::guardSpeed(int axis) const {
+  if (K_.at(axis) > 0) return 0;
+  if (B_[axis] == 0) return INFINITY;
+  return (1 + kf_[axis]) * std::abs(Fd_[axis]) / B_[axis];
+}
+
+void CartesianImpedance::realizeTopology(SimTK::State& state) const {
+  HandController::realizeTopology(state);
+  const int na = numActuated(), k = static_cast<int>(P_.rows());
+  Scratch sc(InverseDynamicsWorkspace(controllerModel().dynamicsModel(), controllerModel().actuation()));
+  sc.b_a.resize(na);
+  sc.Ja.resize(k, na);
+  sc.Ma.resize(na, na);
+  sc.b.resize(na);
+  sc.qdot.resize(na);
+  sc.w.resize(k);
+  sc.Fk.resize(k);
+  sc.acc.resize(k);
+  sc.Fcmd.resize(k);
+  sc.tau.resize(na);
+  scratch_index_ = allocateRunData(state, sc);
+}
+
+// w (task wrench per axis), F (measured force per axis, from the plant) and the reference
+// acceleration p̈_r; kinematics on the model state s.
+void CartesianImpedance::taskWrench(const SimTK::State& s, const SimTK::State& plant_state, ControlSample& out,
+                                    Scratch& sc, Eigen::Vector3d& a_r) const {
+  const HandModel& m = controllerModel().dynamicsModel();
+  SimTK::Vec3 v_r, acc_r;
+  reference_->evaluate(s.getTime(), out.p_des_W[0], v_r, acc_r);
+  const SimTK::MobilizedBody& body = m.matter().getMobilizedBody(mobod_);
+  out.p_W[0] = body.findStationLocationInGround(s, p_B_);
+  const Eigen::Vector3d v = eig(body.findStationVelocityInGround(s, p_B_));
+  const Eigen::Vector3d e = eig(out.p_des_W[0] - out.p_W[0]), ed = eig(v_r) - v;
+  a_r = eig(acc_r);
+  const Eigen::Vector3d F_W = sensor_ ? eig(sensor_(plant_state)) : Eigen::Vector3d::Zero();
+  sc.Fk.noalias() = P_ * F_W;
+  for (int i = 0; i < P_.rows(); ++i) {
+    const bool position_axis = K_[i] > 0;
+    const double ei = position_axis ? P_.row(i).dot(e) : 0.0;
+    const double edi = position_axis ? P_.row(i).dot(ed) : -P_.row(i).dot(v);
+    sc.w[i] = K_[i] * ei + B_[i] * edi + Fd_[i] + kf_[i] * (Fd_[i] - sc.Fk[i]);
+  }
+}
+
+void CartesianImpedance::computeCommand(const SimTK::State& plant_state, ControlSample& out) const {
+  const ControllerModel& cm = controllerModel();
+  const SimTK::State& s = modelState(plant_state);
+  const HandModel& m = cm.dynamicsModel();
+  Scratch& sc = runData<Scratch>(plant_state, scratch_index_);
+  const int na = numActuated(), k = static_cast<int>(P_.rows());
+  readActuated(s, out);
+  if (out.p_des_W.size() != 1) {
+    out.p_des_W.assign(1, SimTK::Vec3(0));
+    out.p_W.assign(1, SimTK::Vec3(0));
+  }
+  // The sensor reads the plant (the real contact), the model the controller's belief.
+  Eigen::Vector3d a_r;
+  taskWrench(s, plant_state, out, sc, a_r);
+  m.matter().calcStationJacobian(s, mobod_, p_B_, sc.J);
+  taskJacobian(sc.J, cm.actuation(), P_, sc.Ja);
+  sc.ws.reducedMassMatrix(s, sc.M_a);
+  sc.ws.biasTorque(s, sc.b_a);
+  for (int i = 0; i < na; ++i) {
+    sc.b[i] = sc.b_a[i];
+    sc.qdot[i] = out.qdot[i];
+    for (int j = 0; j < na; ++j) sc.Ma(i, j) = sc.M_a(i, j);
+  }
+  // Λ = (J M⁻¹ Jᵀ)⁻¹, J̄ = M⁻¹ Jᵀ Λ, N = I - Jᵀ J̄ᵀ
+  const Eigen::LLT<Eigen::MatrixXd> Mllt(sc.Ma);
+  sc.MinvJt = Mllt.solve(sc.Ja.transpose());
+  sc.Lambda = (sc.Ja * sc.MinvJt).inverse();
+  sc.Jbar.noalias() = sc.MinvJt * sc.Lambda;
+  sc.Nt.setIdentity(na, na);
+  sc.Nt.noalias() -= sc.Ja.transpose() * sc.Jbar.transpose();
+  if (!shaped_) {
+    // τ = J_aᵀ w + b_a - c N q̇
+    sc.tau.noalias() = sc.Ja.transpose() * sc.w;
+    sc.tau += sc.b;
+    sc.tau.noalias() -= gains_.null_damping_Nms * (sc.Nt * sc.qdot);
+  } else {
+    // a*_i = P_i p̈_r + (w_i - F_i) / m_i;  F_cmd = Λ (a* - P J̇u) + J̄ᵀ b_a + F
+    const Eigen::Vector3d Jdotu = eig(m.matter().calcBiasForStationJacobian(s, mobod_, p_B_));
+    for (int i = 0; i < k; ++i)
+      sc.acc[i] = (K_[i] > 0 ? P_.row(i).dot(a_r) : 0.0) + (sc.w[i] - sc.Fk[i]) / M_[i] - P_.row(i).dot(Jdotu);
+    sc.Fcmd.noalias() = sc.Lambda * sc.acc;
+    sc.Fcmd.noalias() += sc.Jbar.transpose() * sc.b;
+    sc.Fcmd += sc.Fk;
+    // τ = J_aᵀ F_cmd + N (b_a - c q̇)
+    sc.tau.noalias() = sc.Ja.transpose() * sc.Fcmd;
+    sc.tau.noalias() += sc.Nt * (sc.b - gains_.null_damping_Nms * sc.qdot);
+  }
+  ensureSize(out.tau_cmd, na);
+  for (int a = 0; a < na; ++a) out.tau_cmd[a] = sc.tau[a];
+}
+
+CartesianImpedance& addCartesianImpedance(HandModel& plant, const StationTask& task,
+                                          std::shared_ptr<const CartesianReference> reference,
+                                          const ImpedanceGains& gains, TipForceSensor sensor,
+                                          const ControllerOptions& options) {
+  return addController(plant,
+                       new CartesianImpedance(plant, task, std::move(reference), gains, std::move(sensor), options));
+}
+
+double seriesSpringForce(double Kd_N_per_m, double Ke_N_per_m, double xd_minus_xe_m) {
+  if (xd_minus_xe_m <= 0) return 0;
+  return Kd_N_per_m * Ke_N_per_m * xd_minus_xe_m / (Kd_N_per_m + Ke_N_per_m);
+}
+
+double forceTrackingReference(double x_e_m, double Fd_N, double Ke_N_per_m) {
+  if (!(Ke_N_per_m > 0)) throw std::invalid_argument("forceTrackingReference: K_e must be > 0");
+  return x_e_m + Fd_N / Ke_N_per_m;
+}
+
+void dampedOscillatorResponse(double m, double b, double k, double e0, double v0, double t, double& e, double& edot) {
+  if (k == 0) {  // m ë + b ė = 0: ė = v0 e^(-b t / m)
+    const double r = b / m, x = std::exp(-r * t);
+    e = e0 + v0 * (1 - x) / r;
+    edot = v0 * x;
+    return;
+  }
+  const double a = b / (2 * m), w0sq = k / m, disc = a * a - w0sq;
+  if (std::abs(disc) <= 1e-12 * w0sq) {  // critical: e = (e0 + (v0 + a e0) t) e^(-a t)
+    const double c = v0 + a * e0, x = std::exp(-a * t);
+    e = (e0 + c * t) * x;
+    edot = (c - a * (e0 + c * t)) * x;
+  } else if (disc < 0) {  // under-damped
+    const double wd = std::sqrt(-disc), c = (v0 + a * e0) / wd, x = std::exp(-a * t);
+    const double cs = std::cos(wd * t), sn = std::sin(wd * t);
+    e = x * (e0 * cs + c * sn);
+    edot = x * (-a * (e0 * cs + c * sn) + wd * (-e0 * sn + c * cs));
+  } else {  // over-damped: roots r1, r2 < 0
+    const double sq = std::sqrt(disc), r1 = -a + sq, r2 = -a - sq;
+    const double c1 = (v0 - r2 * e0) / (r1 - r2), c2 = e0 - c1;
+    e = c1 * std::exp(r1 * t) + c2 * std::exp(r2 * t);
+    edot = c1 * r1 * std::exp(r1 * t) + c2 * r2 * std::exp(r2 * t);
+  }
+}
+
+}  // namespace handsim

@@ -1,0 +1,122 @@
+// Cartesian impedance control of a fingertip station, with force tracking
+// ([Seraji1997]), on the actuated coordinates q_a of any HandModel (task
+// Jacobian J_a = P J S as in control/task_space_control.h; k task axes).
+//
+// Per task axis i, with the reference p_r(t) (m, World), the measured force
+// F (N, the force the tip exerts on the environment, World, projected on the
+// axis) and the desired force F_d:
+//   e_i = P_i (p_r - p),  ė_i = P_i (ṗ_r - ṗ)         (position axis, K_i > 0)
+//   e_i = 0,              ė_i = -P_i ṗ                 (force axis, K_i = 0: the reference is ignored)
+//   w_i = K_i e_i + B_i ė_i + F_d,i + kf_i (F_d,i - F_i)            (N)
+// Without inertia shaping (M_d empty: the finger keeps its own task inertia Λ):
+//   τ = J_aᵀ w + b_a - c N q̇_a,   b_a = Sᵀ (C + G)
+// so Λ (ẍ - J̇u) = w - F: at rest K_i e_i + F_d,i + kf_i (F_d,i - F_i) = F_i.
+// With inertia shaping (M_d = diag(m_i), needs the sensor):
+//   a*_i = P_i p̈_r + (w_i - F_i) / m_i      (P_i p̈_r only on position axes)
+//   F_cmd = Λ (a* - P J̇u) + J̄ᵀ b_a + F,   τ = J_aᵀ F_cmd + N (b_a - c q̇_a)
+// so with an exact model and sensor each axis obeys
+//   m_i ë_i + B_i ė_i + K_i e_i = (1 + kf_i)(F_i - F_d,i)   (e = p_r - p).
+// N = I - J_aᵀ J̄ᵀ, Λ = (J_a M_a⁻¹ J_aᵀ)⁻¹, J̄ = M_a⁻¹ J_aᵀ Λ (zero when k = na).
+//
+// Force tracking against a wall of stiffness K_e at x_e along the axis:
+// known stiffness ([Seraji1997]): a position axis with p_r = x_e + F_d / K_e
+// rests at F = F_d; unknown stiffness: a force axis (K_i = 0), whose position
+// is the integral of the force error (B ẋ = (1 + kf)(F_d - F) at low
+// frequency), rests at F = F_d for any K_e and x_e, and in free space moves
+// toward the wall at the guard speed v_g = (1 + kf) F_d / B (the guarded
+// approach: speed-limited until the contact force rises, then force control).
+#pragma once
+#include <Eigen/Dense>
+#include <functional>
+#include <memory>
+#include <vector>
+
+#include "control/computed_torque.h"
+#include "control/hand_controller.h"
+#include "control/reference_trajectory.h"
+#include "control/task_space_control.h"
+#include "model/hand_model.h"
+
+namespace handsim {
+
+/// The force F_Tip_W (N, World) the controlled station exerts on the
+/// environment at a State realized to Velocity (e.g. from a contact model).
+using TipForceSensor = std::function<SimTK::Vec3(const SimTK::State&)>;
+
+/// Impedance per task axis: each list has 1 entry (all k axes) or k entries.
+struct ImpedanceGains {
+  std::vector<double> stiffness_N_per_m;  ///< K_d per axis (0: a force axis)
+  std::vector<double> damping_Ns_per_m;   ///< B_d per axis
+  std::vector<double> inertia_kg;         ///< M_d per axis (> 0); empty: no inertia shaping
+  std::vector<double> force_gain;         ///< kf per axis (dimensionless, >= 0); empty: 0
+  SimTK::Vec3 F_Tip_W_desired{0};         ///< F_d: force the tip should exert on the environment (N, World)
+  double null_damping_Nms = 0;            ///< c (N m s/rad)
+};
+
+class CartesianImpedance : public HandController {
+ public:
+  /// Throws std::invalid_argument on: unknown link, bad axes, a gain list
+  /// whose size is neither 1 nor k, negative or non-finite gains, an inertia
+  /// that is not > 0, no reference, or inertia shaping / force gain without a sensor.
+  CartesianImpedance(const HandModel& plant, const StationTask& task, std::shared_ptr<const CartesianReference> reference,
+                     const ImpedanceGains& gains, TipForceSensor sensor, const ControllerOptions& options = {});
+  const StationTask& task() const { return task_; }
+  /// K_d, B_d, M_d (0 when not shaped), kf and F_d of each task axis (N/m, N s/m, kg, 1, N).
+  const std::vector<double>& stiffnessPerAxis() const { return K_; }
+  const std::vector<double>& dampingPerAxis() const { return B_; }
+  const std::vector<double>& inertiaPerAxis() const { return M_; }
+  const std::vector<double>& forceGainPerAxis() const { return kf_; }
+  const std::vector<double>& desiredForcePerAxis() const { return Fd_; }
+  /// Free-space speed (m/s) of force axis i toward F_d: (1 + kf_i) |F_d,i| / B_i; 0 on a position axis.
+  double guardSpeed(int axis) const;
+  /// Allocates this law's Scratch in each State (after HandController's entry).
+  void realizeTopology(SimTK::State& state) const override;
+
+  /// Per-run buffers of the law (a cache entry of each plant State).
+  struct Scratch {
+    explicit Scratch(const InverseDynamicsWorkspace& workspace) : ws(workspace) {}
+    InverseDynamicsWorkspace ws;
+    SimTK::Matrix J, M_a;
+    SimTK::Vector b_a;
+    Eigen::MatrixXd Ja, Ma, MinvJt, Lambda, Jbar, Nt;
+    Eigen::VectorXd b, qdot, w, Fk, acc, Fcmd, tau;
+  };
+
+ protected:
+  void computeCommand(const SimTK::State& plant_state, ControlSample& out) const override;
+
+ private:
+  void taskWrench(const SimTK::State& s, const SimTK::State& plant_state, ControlSample& out, Scratch& sc,
+                  Eigen::Vector3d& a_r) const;
+
+  StationTask task_;
+  std::shared_ptr<const CartesianReference> reference_;
+  ImpedanceGains gains_;
+  TipForceSensor sensor_;
+  std::vector<double> K_, B_, M_, kf_, Fd_;  // per task axis (k)
+  bool shaped_ = false;
+  SimTK::MobilizedBodyIndex mobod_;
+  SimTK::Vec3 p_B_;
+  Eigen::MatrixXd P_;  // k x 3
+  mutable SimTK::CacheEntryIndex scratch_index_;
+};
+
+/// Build, add to plant.forces() (before plant.finalize()) and return for logging.
+CartesianImpedance& addCartesianImpedance(HandModel& plant, const StationTask& task,
+                                          std::shared_ptr<const CartesianReference> reference,
+                                          const ImpedanceGains& gains, TipForceSensor sensor = {},
+                                          const ControllerOptions& options = {});
+
+/// Steady contact force (N) of an impedance K_d (N/m) with its rest point Δ = x_d - x_e (m)
+/// inside a wall K_e (N/m): springs in series, F = K_d K_e Δ / (K_d + K_e); 0 when Δ <= 0.
+double seriesSpringForce(double Kd_N_per_m, double Ke_N_per_m, double xd_minus_xe_m);
+
+/// Reference position (m) along the wall normal that rests at F_d on a wall of known
+/// stiffness ([Seraji1997]): x_r = x_e + F_d / K_e. Throws std::invalid_argument if K_e <= 0.
+double forceTrackingReference(double x_e_m, double Fd_N, double Ke_N_per_m);
+
+/// Closed-form solution e(t), ė(t) of m ë + b ė + k e = 0 (m > 0, b, k >= 0, not both
+/// 0) from e(0) = e0, ė(0) = v0 (under-, critically and over-damped cases).
+void dampedOscillatorResponse(double m, double b, double k, double e0, double v0, double t_s, double& e, double& edot);
+
+}  // namespace handsim
