@@ -11,7 +11,8 @@
 
 force_control_comparison.png: top, the summed contact normal force vs time of both runs
 with each run's located peak (meta.json peak_fn_N) in the legend; bottom, the force run
-alone around its target (meta.json fn_target_N) with the 1 % band. Exit code 2 naming the path on bad input.
+alone around its target (meta.json fn_target_N) with the 1 % band, from just before contact
+to 0.1 s after. Exit code 2 naming the path on bad input.
 """
 
 import argparse
@@ -53,7 +54,11 @@ def comparison_figure(pos, frc, out_dir, pdf):
     top.legend(loc="upper right")
     f = total_force(frc)
     fd = metric(frc, "fn_target_N")
-    bottom.plot(frc.t, f, color="#1f77b4", label="force control")
+    bottom.plot(frc.t, f, color="#1f77b4", marker=".", markersize=2, label="force control")
+    touching = np.nonzero(f > 0)[0]
+    if touching.size:  # from just before contact to 0.1 s after
+        t0 = frc.t[touching[0]]
+        bottom.set_xlim(t0 - 0.01, min(t0 + 0.1, frc.t[-1]))
     if np.isfinite(fd):
         bottom.axhline(fd, color="k", linewidth=0.8, label=f"target {fd:g} N")
         bottom.axhspan(0.99 * fd, 1.01 * fd, color="k", alpha=0.1, label="1 % band")

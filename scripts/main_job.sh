@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # The main job: installs what is missing, builds, and reproduces the Barrett paper:
-# the three paper configs and the stiffness sweep, then the GraspIt! mug grasp and
+# the three paper configs and the stiffness sweep, force control of the contact run and
+# its sweep over Ke, then the GraspIt! mug grasp and
 # its sweep over offset and friction; CSV + PNG figures in one folder.
 # Usage: bash scripts/main_job.sh [OUT_DIR]   (default: out/)
 set -euo pipefail
@@ -19,8 +20,13 @@ py=/usr/bin/python3
 $py plots/paper_figures.py --joint "$out/paper_joint" --cartesian "$out/paper_cartesian" \
     --contact "$out/paper_contact" --out "$out/figures"
 $py plots/sweep_figures.py "$out/stiffness_sweep" --out "$out/figures"
+# force control of the same finger and wall (5 N target), and force tracking over an unknown Ke
+./build/handsim run "$cfg/barrett_paper_force.yaml" --out "$out/paper_force"
+./build/handsim sweep "$cfg/force_stiffness_sweep.yaml" --out "$out/force_sweep"
+$py plots/force_figures.py --position "$out/paper_contact" --force "$out/paper_force" \
+    --sweep "$out/force_sweep" --out "$out/figures"
 # kind grasp: the mug wrap grasp, and epsilon / force closure over offset x mu
 ./build/handsim run "$cfg/barrett_grasp_cylinder.yaml" --out "$out/mug_grasp" --plot
 ./build/handsim sweep "$cfg/grasp_sweep.yaml" --out "$out/grasp_sweep"
 $py plots/sweep_figures.py "$out/grasp_sweep" --out "$out/figures"
-echo "main job: CSV in $out/paper_*/, $out/stiffness_sweep/, $out/mug_grasp/, $out/grasp_sweep/; figures in $out/figures/"
+echo "main job: CSV in $out/paper_*/, $out/stiffness_sweep/, $out/force_sweep/, $out/mug_grasp/, $out/grasp_sweep/; figures in $out/figures/"

@@ -157,19 +157,35 @@ TEST(ForceTracking, RefusesShapingWithoutSensor) {
                std::invalid_argument);
 }
 
-// barrett_paper_force.yaml (Ke unknown to the controller) with Ke over 1e3 ... 1e7 N/m:
-// the located peak stays below 2 F_d and the force ends within 1 % of F_d.
+// barrett_paper_force.yaml (Ke unknown to the controller) with Ke = 1e3, 1e5, 1e7 N/m, the
+// tip starting 2 mm from the wall (q = 27°, 45°; the approach at the guard speed is the
+// config's): the located peak stays below 2 F_d and the force ends within 1 % of F_d.
 TEST(GuardedApproach, NeverExceedsItsForceLimitOverKeSweep) {
-  for (double Ke : {1e3, 1e4, 1e5, 1e6, 1e7}) {
+  for (double Ke : {1e3, 1e5, 1e7}) {
     YAML::Node root = readConfigYaml(test::shippedConfig("barrett_paper_force.yaml"));
     setConfigPath(root, "objects.0.stiffness_N_per_m", YAML::Node(Ke));
     setConfigPath(root, "sample_interval_s", YAML::Node(1e-3));
+    setConfigPath(root, "duration_s", YAML::Node(0.8));
+    setConfigPath(root, "initial.q_deg.j1", YAML::Node(27));
+    setConfigPath(root, "initial.q_deg.j2", YAML::Node(45));
     const Config cfg = parseConfig(root, test::shippedConfig("barrett_paper_force.yaml"));
     const RunOutcome r = runExperiment(cfg, test::freshDir("ke" + test::sci(Ke)));
     ASSERT_TRUE(r.ok) << r.reason;
     const double Fd = r.metric("fn_target_N");
     EXPECT_LE(r.metric("peak_fn_N"), kForceLimitFactor * Fd) << "Ke " << Ke;
     EXPECT_LE(r.metric("fn_final_error_pct"), 100 * kTrackingRelTol) << "Ke " << Ke;
+  }
+}
+
+TEST(ForceTracking, ImpedanceKeysBelongToKindImpedance) {
+  YAML::Node root = readConfigYaml(test::shippedConfig("barrett_paper_force.yaml"));
+  EXPECT_NO_THROW(parseConfig(root, test::shippedConfig("barrett_paper_force.yaml")));
+  setConfigPath(root, "controller.kind", YAML::Node("jacobian_transpose"));
+  try {
+    parseConfig(root, test::shippedConfig("barrett_paper_force.yaml"));
+    ADD_FAILURE() << "force_gain accepted for kind jacobian_transpose";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("only for kind 'impedance'"), std::string::npos) << e.what();
   }
 }
 

@@ -199,6 +199,8 @@ generate() {  # output folder
   sweepfig "$tmp/grasp_sweep" --out "$o/grasp" --pdf >>"$o.log" 2>&1 || rc=1
   sweepfig "$tmp/grasp_sweep" --out "$o/grasp_volume" --metric volume >>"$o.log" 2>&1 || rc=1
   sweepfig "$tmp/grasp_sweep_mu" --out "$o/grasp_mu" >>"$o.log" 2>&1 || rc=1
+  "$py" "$root/plots/force_figures.py" --position "$tmp/contact" --force "$tmp/planar" --out "$o/force" \
+    >>"$o.log" 2>&1 || rc=1
   return $rc
 }
 
@@ -218,7 +220,8 @@ sweep/sweep_peak_force.pdf sweep/sweep_heatmap_peak_fn_N.pdf
 sweep_metric/sweep_peak_force.png sweep_metric/sweep_heatmap_steady_fn_N.png
 grasp/grasp_sweep_epsilon.png grasp/grasp_sweep_epsilon.pdf grasp/sweep_heatmap_epsilon.png
 grasp_volume/grasp_sweep_epsilon.png grasp_volume/sweep_heatmap_volume.png
-grasp_mu/grasp_sweep_epsilon.png"
+grasp_mu/grasp_sweep_epsilon.png
+force/force_control_comparison.png"
 png_sig=$(printf '\211PNG\r\n\032\n' | od -An -tx1 | tr -d ' \n')
 for f in $expected; do
   p="$tmp/out1/$f"
@@ -254,6 +257,8 @@ expect_error() {  # description, expected text in stderr, command...
 missing="$tmp/no_such_run"
 expect_error "missing run dir" "$missing" paper --joint "$missing" --out "$tmp/x"
 expect_error "missing sweep dir" "$tmp/no_such_sweep" sweepfig "$tmp/no_such_sweep"
+expect_error "force figure: missing force run" "$missing" "$py" "$root/plots/force_figures.py" \
+  --position "$tmp/contact" --force "$missing" --out "$tmp/x"
 mkdir -p "$tmp/empty_run"
 expect_error "run dir without trajectory" "trajectory.csv" paper --contact "$tmp/empty_run" --out "$tmp/x"
 expect_error "unknown metric" "no_such_metric" sweepfig "$tmp/sweep" --metric no_such_metric --out "$tmp/x"

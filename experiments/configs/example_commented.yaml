@@ -24,7 +24,7 @@ initial:                       # actuated joints by name; others start at 0
   q_deg: {j1: 45, j2: 60}
   qdot_deg_per_s: {}
 controller:
-  kind: joint_ct               # joint_ct | ik_cartesian | task_space | jacobian_transpose | none
+  kind: joint_ct               # joint_ct | ik_cartesian | task_space | jacobian_transpose | impedance | none
   omega_n_rad_per_s: 20        # Kp = wn², Kd = 2 zeta wn on every DOF ...
   zeta: 1.0
   # kp: 400                    # ... or kp / kd (1/s², 1/s): one number, or {joint: value}
@@ -34,6 +34,11 @@ controller:
   # null_space_damping_Nms: 0  # task_space: damping of the motions the task leaves free
   # stiffness_N_per_m: [300, 300]   # jacobian_transpose: K_x per task axis (N/m) ...
   # damping_N_s_per_m: 5       # ... and B_x (N s/m); joint_damping_Nms: c (N m s/rad)
+  #                            # impedance: stiffness_N_per_m / damping_N_s_per_m per task axis
+  #                            #   (stiffness 0: a force axis), null_space_damping_Nms, and
+  # inertia_kg: [0.05, 0.05]   #   M_d per task axis (inertia shaping; absent: the finger's own)
+  # force_gain: [19, 0]        #   kf per task axis: gain on the force error (tip force from the contact model)
+  # tip_force_W_N: [5, 0, 0]   #   desired force of the tip on the objects (World, N); barrett_paper_force.yaml
   reference: exponential       # exponential ([Barrett2013] eq. 17) | step | quintic
   time_constant_s: 0.1         # exponential T
   move_time_s: 1.0             # quintic duration

@@ -88,6 +88,7 @@ struct TrajectoryRun : ExperimentRun {
   double force_target_N = NAN;            // impedance: |F_d| (force metrics when > 0)
   double fn_final_N = NAN;                // Σ Fn at the last sample
   double fn_last_outside_s = 0;           // last sample with |Σ Fn - F_d| > kForceBand F_d
+  double t_first_contact_s = NAN;         // first sample with Σ Fn > 0
 
   const HandModel& model() const override { return *plant; }
   SimTK::State& state() override { return s0; }
@@ -345,11 +346,13 @@ void TrajectoryRun::sample(const SimTK::State& s, double* row) {
     fn_final_N = 0;
     for (double f : fn) fn_final_N += f;
     if (std::abs(fn_final_N - force_target_N) > kForceBand * force_target_N) fn_last_outside_s = s.getTime();
+    if (fn_final_N > 0 && std::isnan(t_first_contact_s)) t_first_contact_s = s.getTime();
   }
 }
 
 // Force tracking: F_d, the final Σ Fn and its error, the overshoot of the located peak
-// past F_d, and the time after which Σ Fn stays within kForceBand of F_d (NaN: never).
+// past F_d, the first sample in contact and the time after which Σ Fn stays within
+// kForceBand of F_d (NaN: never).
 void addForceMetrics(const TrajectoryRun& run, const RunMetrics& m, double end_s, RunResults& out) {
   const double fd = run.force_target_N;
   const auto num = [](double v) { return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr); };
@@ -357,6 +360,7 @@ void addForceMetrics(const TrajectoryRun& run, const RunMetrics& m, double end_s
   out.metrics["fn_final_N"] = num(run.fn_final_N);
   out.metrics["fn_final_error_pct"] = num(100 * std::abs(run.fn_final_N - fd) / fd);
   out.metrics["fn_overshoot_pct"] = num(100 * std::max(0.0, m.peak_fn_N - fd) / fd);
+  out.metrics["t_first_contact_s"] = num(run.t_first_contact_s);
   out.metrics["fn_settling_1pct_s"] = num(run.fn_last_outside_s < end_s ? run.fn_last_outside_s : NAN);
 }
 
