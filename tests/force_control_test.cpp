@@ -85,12 +85,14 @@ TEST(ImpedanceControl, SteadyForceIsSpringsInSeriesAndInStaticEquilibrium) {
   f.model.system().realize(f.s, SimTK::Stage::Velocity);
   const double F = f.force_N(f.s), F_cf = seriesSpringForce(Kd, Ke, delta);
   EXPECT_NEAR(F, F_cf, kSteadyRelTol * F_cf) << "K_d K_e Δ / (K_d + K_e) = " << F_cf;
+  ::testing::Test::RecordProperty("steady_rel_error", test::sci(std::abs(F - F_cf) / F_cf));
   // Static equilibrium on the closed-form finger: τ = G(q) + Jᵀ (F, 0) (plane x, z).
   const ControlSample cs = f.law->sample(f.s);
   const Eigen::Vector2d q = handsim::testing::planarQ(f.model, f.s), tau(cs.tau[0], cs.tau[1]);
   const Eigen::Vector2d G = planarGravity(handsim::testing::planarFingerInertia(9.80665), q);
   const Eigen::Vector2d JtF = planarJacobian(PlanarFingerGeometry{}, q).transpose() * Eigen::Vector2d(F, 0);
   EXPECT_LT((JtF - (tau - G)).norm(), kEquilibriumRelTol * tau.norm()) << "Jᵀ F vs τ - G";
+  ::testing::Test::RecordProperty("equilibrium_rel_error", test::sci((JtF - (tau - G)).norm() / tau.norm()));
 }
 
 // Force tracking with inertia shaping from rest at the wall: e = x - x_ss obeys
@@ -114,6 +116,7 @@ void expectClosedFormTransient(double Kx, double kf) {
     if (err > worst) worst = err, t_worst = st.getTime();
   });
   EXPECT_LT(worst, kTransientTol_N) << "Kx " << Kx << " kf " << kf << " at t = " << t_worst;
+  ::testing::Test::RecordProperty("max_force_error_N", test::sci(worst));
   f.model.system().realize(f.s, SimTK::Stage::Velocity);
   EXPECT_NEAR(f.force_N(f.s), Fd, 1e-3 * Fd);
 }
@@ -174,6 +177,7 @@ TEST(GuardedApproach, NeverExceedsItsForceLimitOverKeSweep) {
     const double Fd = r.metric("fn_target_N");
     EXPECT_LE(r.metric("peak_fn_N"), kForceLimitFactor * Fd) << "Ke " << Ke;
     EXPECT_LE(r.metric("fn_final_error_pct"), 100 * kTrackingRelTol) << "Ke " << Ke;
+    ::testing::Test::RecordProperty("peak_N_at_Ke_" + test::sci(Ke), test::sci(r.metric("peak_fn_N")));
   }
 }
 
