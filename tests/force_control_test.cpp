@@ -61,9 +61,9 @@ struct FingerAtWall {
 // RK-Merson from `state` to t_end, calling f every sample_s (stepTo may return early at
 // the contact's events: each sample time is reached by repeated calls).
 void simulate(HandModel& model, SimTK::State& state, double t_end, double sample_s,
-              const std::function<void(const SimTK::State&)>& f) {
+              const std::function<void(const SimTK::State&)>& f, double accuracy = kAccuracy) {
   SimTK::RungeKuttaMersonIntegrator integ(model.system());
-  integ.setAccuracy(kAccuracy);
+  integ.setAccuracy(accuracy);
   integ.initialize(state);
   const int n = static_cast<int>(std::lround(t_end / sample_s));
   for (int k = 1; k <= n; ++k) {
@@ -81,7 +81,7 @@ TEST(ImpedanceControl, SteadyForceIsSpringsInSeriesAndInStaticEquilibrium) {
   g.damping_Ns_per_m = {6};
   const SimTK::Vec3 p0(xe - 0.002, 0, kZ0), pd(xe + delta, 0, kZ0);
   FingerAtWall f(p0[0], xe, Ke, Be, makeCartesianStep(pd, pd, 0.0), g);
-  simulate(f.model, f.s, 0.3, 0.3, [](const SimTK::State&) {});
+  simulate(f.model, f.s, 0.5, 0.5, [](const SimTK::State&) {});
   f.model.system().realize(f.s, SimTK::Stage::Velocity);
   const double F = f.force_N(f.s), F_cf = seriesSpringForce(Kd, Ke, delta);
   EXPECT_NEAR(F, F_cf, kSteadyRelTol * F_cf) << "K_d K_e Δ / (K_d + K_e) = " << F_cf;
@@ -179,6 +179,39 @@ TEST(GuardedApproach, NeverExceedsItsForceLimitOverKeSweep) {
     EXPECT_LE(r.metric("fn_final_error_pct"), 100 * kTrackingRelTol) << "Ke " << Ke;
     ::testing::Test::RecordProperty("peak_N_at_Ke_" + test::sci(Ke), test::sci(r.metric("peak_fn_N")));
   }
+}
+
+// Hybrid force/position control: a force axis along the wall normal (x), a position axis
+// along the wall (z). From rest at F = F_d the tip slides 10 mm down the wall in 0.2 s
+// (minimum jerk) while pushing: the height error stays below a bound, the normal force
+// near F_d, and both settle. No inertia shaping and no acceleration feed-forward: the height
+// lags by about Λ_zz |z̈_r| / K_z (0.24 mm at the 1.44 m/s² peak of the path, Λ_zz ≈ 0.05 kg),
+// and Λ couples the axes, so the bounds are not 0.
+TEST(HybridControl, SlidesAlongTheWallWhileTrackingTheNormalForce) {
+  constexpr double kTangentialBound_m = 5e-4, kNormalForceRelBound = 0.05, kFinalTangential_m = 1e-6;
+  const double xe = 0.062, Ke = 1e5, Be = 50, Fd = 5;
+  ImpedanceGains g;
+  g.stiffness_N_per_m = {0, 300};
+  g.damping_Ns_per_m = {400, 8};
+  g.force_gain = {4, 0};
+  g.F_Tip_W_desired = SimTK::Vec3(Fd, 0, 0);
+  const SimTK::Vec3 p0(xe, 0, kZ0), p1(xe, 0, kZ0 - 0.01);
+  auto ref = makeCartesianMinimumJerk(p0, p1, 0.05, 0.2);
+  FingerAtWall f(xe + Fd / Ke, xe, Ke, Be, ref, g);
+  double worst_z = 0, worst_F = 0;
+  simulate(f.model, f.s, 0.45, 1e-3, [&](const SimTK::State& st) {
+    const ControlSample c = f.law->sample(st);
+    worst_z = std::max(worst_z, std::abs(c.p_des_W[0][2] - c.p_W[0][2]));
+    worst_F = std::max(worst_F, std::abs(f.force_N(st) - Fd));
+  }, 1e-8);
+  ::testing::Test::RecordProperty("max_height_error_m", test::sci(worst_z));
+  ::testing::Test::RecordProperty("max_force_error_N", test::sci(worst_F));
+  EXPECT_LT(worst_z, kTangentialBound_m);
+  EXPECT_LT(worst_F, kNormalForceRelBound * Fd);
+  f.model.system().realize(f.s, SimTK::Stage::Velocity);
+  const ControlSample c = f.law->sample(f.s);
+  EXPECT_LT(std::abs(c.p_W[0][2] - p1[2]), kFinalTangential_m);
+  EXPECT_NEAR(f.force_N(f.s), Fd, kTrackingRelTol * Fd);
 }
 
 TEST(ForceTracking, ImpedanceKeysBelongToKindImpedance) {
