@@ -202,7 +202,7 @@ TEST(Config, TaskSpaceKindsTakeTheirOwnPerAxisGainsAndRefuseJointGains) {
   const std::string ts = errorOf(kHand + "controller:\n  kind: task_space\n  kp: {j1: 400, j2: 100}\n  kd: 40\n" + tip);
   EXPECT_NE(ts.find("task_kp_per_s2 / task_kd_per_s"), std::string::npos) << ts;
   const std::string wrong = errorOf(kHand + "controller:\n  kind: joint_ct\n  stiffness_N_per_m: 100\n");
-  EXPECT_NE(wrong.find("controller.stiffness_N_per_m: only for kind 'jacobian_transpose'"), std::string::npos) << wrong;
+  EXPECT_NE(wrong.find("controller.stiffness_N_per_m: only for kinds 'jacobian_transpose' and 'impedance'"), std::string::npos) << wrong;
   TempConfig c(kHand + "controller:\n  kind: jacobian_transpose\n  stiffness_N_per_m: [300, 500]\n  damping_N_s_per_m: 5\n" + tip);
   const Config cfg = loadConfig(c.path);
   EXPECT_EQ(cfg.controller.stiffness_N_per_m, (std::vector<double>{300, 500}));
