@@ -144,23 +144,22 @@ void CartesianImpedance::computeCommand(const SimTK::State& plant_state, Control
   sc.Jbar.noalias() = sc.MinvJt * sc.Lambda;
   sc.Nt.setIdentity(na, na);
   sc.Nt.noalias() -= sc.Ja.transpose() * sc.Jbar.transpose();
+  // a_ff,i = P_i p̈_r on position axes (0 on force axes) - P_i J̇u
+  const Eigen::Vector3d Jdotu = eig(m.matter().calcBiasForStationJacobian(s, mobod_, p_B_));
+  for (int i = 0; i < k; ++i) sc.acc[i] = (K_[i] > 0 ? P_.row(i).dot(a_r) : 0.0) - P_.row(i).dot(Jdotu);
   if (!shaped_) {
-    // τ = J_aᵀ w + b_a - c N q̇
-    sc.tau.noalias() = sc.Ja.transpose() * sc.w;
-    sc.tau += sc.b;
-    sc.tau.noalias() -= gains_.null_damping_Nms * (sc.Nt * sc.qdot);
+    // F_cmd = w + Λ a_ff + J̄ᵀ b_a (J_aᵀ J̄ᵀ b_a + N b_a = b_a: the full bias is compensated)
+    sc.Fcmd = sc.w;
   } else {
-    // a*_i = P_i p̈_r + (w_i - F_i) / m_i;  F_cmd = Λ (a* - P J̇u) + J̄ᵀ b_a + F
-    const Eigen::Vector3d Jdotu = eig(m.matter().calcBiasForStationJacobian(s, mobod_, p_B_));
-    for (int i = 0; i < k; ++i)
-      sc.acc[i] = (K_[i] > 0 ? P_.row(i).dot(a_r) : 0.0) + (sc.w[i] - sc.Fk[i]) / M_[i] - P_.row(i).dot(Jdotu);
-    sc.Fcmd.noalias() = sc.Lambda * sc.acc;
-    sc.Fcmd.noalias() += sc.Jbar.transpose() * sc.b;
-    sc.Fcmd += sc.Fk;
-    // τ = J_aᵀ F_cmd + N (b_a - c q̇)
-    sc.tau.noalias() = sc.Ja.transpose() * sc.Fcmd;
-    sc.tau.noalias() += sc.Nt * (sc.b - gains_.null_damping_Nms * sc.qdot);
+    // a* = a_ff + (w - F) / m;  F_cmd = Λ a* + J̄ᵀ b_a + F
+    for (int i = 0; i < k; ++i) sc.acc[i] += (sc.w[i] - sc.Fk[i]) / M_[i];
+    sc.Fcmd = sc.Fk;
   }
+  sc.Fcmd.noalias() += sc.Lambda * sc.acc;
+  sc.Fcmd.noalias() += sc.Jbar.transpose() * sc.b;
+  // τ = J_aᵀ F_cmd + N (b_a - c q̇)
+  sc.tau.noalias() = sc.Ja.transpose() * sc.Fcmd;
+  sc.tau.noalias() += sc.Nt * (sc.b - gains_.null_damping_Nms * sc.qdot);
   ensureSize(out.tau_cmd, na);
   for (int a = 0; a < na; ++a) out.tau_cmd[a] = sc.tau[a];
 }

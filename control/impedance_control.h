@@ -8,12 +8,12 @@
 //   e_i = P_i (p_r - p),  ė_i = P_i (ṗ_r - ṗ)         (position axis, K_i > 0)
 //   e_i = 0,              ė_i = -P_i ṗ                 (force axis, K_i = 0: the reference is ignored)
 //   w_i = K_i e_i + B_i ė_i + F_d,i + kf_i (F_d,i - F_i)            (N)
-// Without inertia shaping (M_d empty: the finger keeps its own task inertia Λ):
-//   τ = J_aᵀ w + b_a - c N q̇_a,   b_a = Sᵀ (C + G)
-// so Λ (ẍ - J̇u) = w - F: at rest K_i e_i + F_d,i + kf_i (F_d,i - F_i) = F_i.
+// With the feed-forward a_ff,i = P_i p̈_r on position axes (0 on force axes), b_a = Sᵀ (C + G):
+// without inertia shaping (M_d empty: the finger keeps its own task inertia Λ):
+//   F_cmd = w + Λ (a_ff - P J̇u) + J̄ᵀ b_a,   τ = J_aᵀ F_cmd + N (b_a - c q̇_a)
+// so Λ (ẍ - a_ff) = w - F: at rest K_i e_i + F_d,i + kf_i (F_d,i - F_i) = F_i.
 // With inertia shaping (M_d = diag(m_i), needs the sensor):
-//   a*_i = P_i p̈_r + (w_i - F_i) / m_i      (P_i p̈_r only on position axes)
-//   F_cmd = Λ (a* - P J̇u) + J̄ᵀ b_a + F,   τ = J_aᵀ F_cmd + N (b_a - c q̇_a)
+//   a* = a_ff + (w - F) / m,   F_cmd = Λ (a* - P J̇u) + J̄ᵀ b_a + F,   τ as above
 // so with an exact model and sensor each axis obeys
 //   m_i ë_i + B_i ė_i + K_i e_i = (1 + kf_i)(F_i - F_d,i)   (e = p_r - p).
 // N = I - J_aᵀ J̄ᵀ, Λ = (J_a M_a⁻¹ J_aᵀ)⁻¹, J̄ = M_a⁻¹ J_aᵀ Λ (zero when k = na).

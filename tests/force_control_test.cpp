@@ -183,12 +183,11 @@ TEST(GuardedApproach, NeverExceedsItsForceLimitOverKeSweep) {
 
 // Hybrid force/position control: a force axis along the wall normal (x), a position axis
 // along the wall (z). From rest at F = F_d the tip slides 10 mm down the wall in 0.2 s
-// (minimum jerk) while pushing: the height error stays below a bound, the normal force
-// near F_d, and both settle. No inertia shaping and no acceleration feed-forward: the height
-// lags by about Λ_zz |z̈_r| / K_z (0.24 mm at the 1.44 m/s² peak of the path, Λ_zz ≈ 0.05 kg),
-// and Λ couples the axes, so the bounds are not 0.
+// (minimum jerk) while pushing. With an exact model and a frictionless wall the closed loop
+// Λ (ẍ - a_ff) = w - F has the exact solution z = z_r, F = F_d (no inertia shaping needed):
+// the errors are the integrator's.
 TEST(HybridControl, SlidesAlongTheWallWhileTrackingTheNormalForce) {
-  constexpr double kTangentialBound_m = 5e-4, kNormalForceRelBound = 0.05, kFinalTangential_m = 1e-6;
+  constexpr double kTangentialBound_m = 1e-6, kNormalForceRelBound = 1e-4, kFinalTangential_m = 1e-6;
   const double xe = 0.062, Ke = 1e5, Be = 50, Fd = 5;
   ImpedanceGains g;
   g.stiffness_N_per_m = {0, 300};

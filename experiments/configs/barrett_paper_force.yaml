@@ -10,10 +10,10 @@
 # (B_x xdot = (1 + kf)(Fd - F) at low frequency), so F -> Fd for any Ke. z is a position axis
 # (K_z = 300 N/m, B_z = 8 N s/m) holding the tip's height. The tip force is read from the contact
 # model (an ideal sensor) for the force gain kf = 19; no inertia shaping.
-# Results (meta.json): first sample in contact at 0.6596 s (t_first_contact_s), and every
-# sample from there on within 1 % of 5 N (fn_settling_1pct_s 0.6595 s: the last sample
-# outside the band is the one before contact); located peak 5.38 N, between samples
-# (peak_fn_N; position control: 177.9 N); final force 5.000 N (fn_final_error_pct 1e-10 %). The Ke sweep is force_stiffness_sweep.yaml.
+# Results (meta.json): first sample in contact at 0.6596 s (t_first_contact_s); within 1 % of
+# 5 N from the next sample on (fn_settling_1pct_s 0.6596 s: the last sample outside the band);
+# located peak 5.38 N, between samples (peak_fn_N; position control: 177.9 N); final force
+# 5.000 N (fn_final_error_pct 3e-9 %). The Ke sweep is force_stiffness_sweep.yaml.
 hand:
   urdf: ../../model/hands/planar_finger.urdf
 initial:
