@@ -16,7 +16,7 @@
 //   a* = a_ff + (w - F) / m,   F_cmd = Λ (a* - P J̇u) + J̄ᵀ b_a + F,   τ as above
 // so with an exact model and sensor each axis obeys
 //   m_i ë_i + B_i ė_i + K_i e_i = (1 + kf_i)(F_i - F_d,i)   (e = p_r - p).
-// N = I - J_aᵀ J̄ᵀ, Λ = (J_a M_a⁻¹ J_aᵀ)⁻¹, J̄ = M_a⁻¹ J_aᵀ Λ (zero when k = na).
+// Λ = (J_a M_a⁻¹ J_aᵀ)⁻¹, J̄ = M_a⁻¹ J_aᵀ Λ, N = I - J_aᵀ J̄ᵀ (N = 0 when k = na).
 //
 // Force tracking against a wall of stiffness K_e at x_e along the axis:
 // known stiffness ([Seraji1997]): a position axis with p_r = x_e + F_d / K_e
