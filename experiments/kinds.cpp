@@ -2,6 +2,7 @@
 
 #include "experiments/experiment.h"
 #include "experiments/kinds/grasp.h"
+#include "experiments/kinds/pipeline.h"
 #include "experiments/kinds/plan.h"
 #include "experiments/kinds/teleop.h"
 #include "experiments/kinds/tendon.h"
@@ -13,7 +14,8 @@ namespace {
 
 // A new kind: one file in experiments/kinds/ and one line here.
 const std::vector<const ExperimentKind*>& registry() {
-  static const std::vector<const ExperimentKind*> kinds{&trajectoryKind(), &graspKind(), &teleopKind(), &tendonKind(), &planKind()};
+  static const std::vector<const ExperimentKind*> kinds{&trajectoryKind(), &graspKind(), &teleopKind(), &tendonKind(), &planKind(),
+                                                                  &pipelineKind()};
   return kinds;
 }
 

@@ -19,12 +19,6 @@ constexpr double kMm = 1e-3;
 
 SimTK::Vec3 vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
 
-// Body-fixed pose from position and roll-pitch-yaw (space-fixed x, y, z rotations).
-SimTK::Transform poseOf(const Vec3d& position_m, const Vec3d& rpy_rad) {
-  return SimTK::Transform(SimTK::Rotation(SimTK::SpaceRotationSequence, rpy_rad[0], SimTK::XAxis, rpy_rad[1], SimTK::YAxis,
-                                          rpy_rad[2], SimTK::ZAxis),
-                          vec(position_m));
-}
 
 std::string lowerExt(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
@@ -160,6 +154,18 @@ Section<ObjectConfig> makeObjectSection() {
 const Section<ObjectConfig>& objectSection() {
   static const Section<ObjectConfig> s = makeObjectSection();
   return s;
+}
+
+SimTK::Transform poseOf(const Vec3d& position_m, const Vec3d& rpy_rad) {
+  return SimTK::Transform(SimTK::Rotation(SimTK::SpaceRotationSequence, rpy_rad[0], SimTK::XAxis, rpy_rad[1], SimTK::YAxis,
+                                          rpy_rad[2], SimTK::ZAxis),
+                          vec(position_m));
+}
+
+Vec3d rpyOf(const SimTK::Rotation& R) {
+  const SimTK::Vec3 a = R.convertThreeAxesRotationToThreeAngles(SimTK::SpaceRotationSequence, SimTK::XAxis, SimTK::YAxis,
+                                                                SimTK::ZAxis);
+  return {a[0], a[1], a[2]};
 }
 
 ContactObjectSpec toContactObjectSpec(const ObjectConfig& o) {

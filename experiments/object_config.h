@@ -15,6 +15,8 @@
 #pragma once
 #include <yaml-cpp/yaml.h>
 
+#include "model/simbody.h"
+
 #include <array>
 #include <memory>
 #include <string>
@@ -89,5 +91,11 @@ const Section<ObjectConfig>& objectSection();
 /// (or a mesh with several groups): ObjectShape::Union, one ContactObjectPart
 /// per part (a mesh part: one per hull) with X_OP from its position and rpy.
 ContactObjectSpec toContactObjectSpec(const ObjectConfig& o);
+
+/// The pose of config keys position (m) and rpy (rad): URDF roll-pitch-yaw, R = Rz(y) Ry(p) Rx(r).
+SimTK::Transform poseOf(const Vec3d& position_m, const Vec3d& rpy_rad);
+
+/// The roll-pitch-yaw (rad) of R, the inverse of poseOf's rotation.
+Vec3d rpyOf(const SimTK::Rotation& R);
 
 }  // namespace handsim

@@ -13,6 +13,7 @@
 #include "experiments/config_schema.h"
 #include "experiments/experiment.h"
 #include "experiments/kinds/common.h"
+#include "experiments/object_config.h"
 #include "experiments/runner.h"
 
 using nlohmann::ordered_json;
@@ -48,6 +49,9 @@ struct EigengraspConfig {
 struct ExecuteConfig {
   long grasps = 0;      ///< the top-ranked planned grasps run in the dynamics (kind grasp)
   std::string config;   ///< a kind grasp config: its hand base, contact points, auto-grasp, integrator
+  /// X_OtrueObelieved: where the plan believes the object, in the true object's frame
+  /// (a pose-estimation error, kind pipeline): the hand is placed relative to the belief
+  Vec3d pose_error_position_m{0, 0, 0}, pose_error_rpy_rad{0, 0, 0};
 };
 
 struct PlanConfig : KindConfig {
@@ -65,7 +69,10 @@ struct PlanConfig : KindConfig {
 
 Section<PlanConfig> planSection() {
   Section<ExecuteConfig> x;
-  x.integer("grasps", &ExecuteConfig::grasps, 0, 0).file("config", &ExecuteConfig::config, false);
+  x.integer("grasps", &ExecuteConfig::grasps, 0, 0)
+      .file("config", &ExecuteConfig::config, false)
+      .vec3("pose_error_position_mm", &ExecuteConfig::pose_error_position_m, {0, 0, 0}, kMm)
+      .vec3("pose_error_rpy_deg", &ExecuteConfig::pose_error_rpy_rad, {0, 0, 0}, kDeg);
   Section<EigengraspConfig> e;
   e.text("name", &EigengraspConfig::name)
       .numberMap("direction", &EigengraspConfig::direction)
@@ -462,10 +469,12 @@ Execution executeGrasp(PlanRun& run, const std::vector<double>& x, const std::st
   YAML::Node obj = YAML::Clone(run.cfg->record["objects"][0]);
   Execution e;
   // object pose in World: position (mm) and URDF roll-pitch-yaw (deg)
-  const SimTK::Transform X_OH = clearPreGrasp(run, run.posture(x), handPoseInObject(x), e.retreat_m);
+  // the hand placed relative to the believed object: X_OtrueH = X_OtrueObelieved X_OH
+  const ExecuteConfig& xc = run.pc->execute;
+  const SimTK::Transform X_OH_true = poseOf(xc.pose_error_position_m, xc.pose_error_rpy_rad) * handPoseInObject(x);
+  const SimTK::Transform X_OH = clearPreGrasp(run, run.posture(x), X_OH_true, e.retreat_m);
   const SimTK::Transform X_WO = run.X_WH_execute * ~X_OH;
-  const SimTK::Vec3 rpy_rad = X_WO.R().convertThreeAxesRotationToThreeAngles(SimTK::SpaceRotationSequence, SimTK::XAxis,
-                                                                              SimTK::YAxis, SimTK::ZAxis);
+  const Vec3d rpy_rad = rpyOf(X_WO.R());
   for (int i = 0; i < 3; ++i) {
     obj["position_mm"][i] = X_WO.p()[i] / kMm;
     obj["rpy_deg"][i] = rpy_rad[i] / kDeg;
