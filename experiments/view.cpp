@@ -476,6 +476,18 @@ ViewSummary writeRunView(const std::string& run_dir, const ViewOptions& opt) {
   if (!fs::exists(dir / "config.yaml"))
     throw ViewError((dir / "config.yaml").string() + ": not found (a run folder of `handsim run` has it; a sweep's runs are in DIR/runs/<id>)");
   const Config cfg = loadConfig((dir / "config.yaml").string());
+  // kind pipeline: the view of its best executed grasp (hand relative to the estimate, the true object), else of its plan
+  if (cfg.kind == "pipeline") {
+    const fs::path exec = dir / "plan" / "execute" / "rank_1", plan = dir / "plan";
+    const fs::path sub = fs::exists(exec / "config.yaml") ? exec : plan;
+    if (!fs::exists(sub / "config.yaml"))
+      throw ViewError((plan / "config.yaml").string() + ": not found (kind pipeline plans only when it sees the object; see meta.json's verdict)");
+    ViewSummary sum = writeRunView(sub.string(), opt);
+    std::ifstream in(sum.html_path, std::ios::binary);
+    writeFileAtomic((dir / "view.html").string(), std::string(std::istreambuf_iterator<char>(in), {}));
+    sum.html_path = (dir / "view.html").string();
+    return sum;
+  }
   const ViewModel vm = buildViewModel(cfg);
   ViewData d;
   d.kind = cfg.kind;

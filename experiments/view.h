@@ -5,7 +5,8 @@
 // config, and contact points with normal-force arrows (trajectory kind: the
 // <pair>_fn_N columns; grasp kind: contacts.csv, in the object frame; tendon
 // kind: the phalanx forces and tendon_grasp.json's cylinder; plan kind: one
-// frame per ranked grasp of grasps.csv). three.js (Debian
+// frame per ranked grasp of grasps.csv; kind pipeline: its plan/execute/rank_1,
+// else its plan/). three.js (Debian
 // libjs-three, r111) and its OrbitControls are inlined: the page needs no
 // network. The page template is experiments/view_template.html.
 #pragma once

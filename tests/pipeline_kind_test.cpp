@@ -3,7 +3,8 @@
 // no pose error); with noise the pose error stays within the first-order bound
 // and is passed to the execution exactly (the hand's pose relative to the true
 // mug in execute/rank_1/config.yaml is X_OtrueOest X_OH); a camera that sees
-// fewer than four features reports a lost track; bad input names the key.
+// fewer than four features reports a lost track; `handsim view` shows the best
+// executed grasp (or names the missing plan); bad input names the key.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -15,6 +16,7 @@
 #include "experiments/kinds/common.h"
 #include "experiments/object_config.h"
 #include "experiments/runner.h"
+#include "experiments/view.h"
 #include "tests/experiments_test_util.h"
 
 using namespace handsim;
@@ -105,6 +107,10 @@ TEST(PipelineKind, NoisyPoseErrorIsBoundedAndReachesTheExecution) {
   constexpr double kTol = 1e-9;
   EXPECT_LT((X_OestH.p() - X_OH.p()).norm(), kTol);
   EXPECT_LT((X_OestH.R().asMat33() - X_OH.R().asMat33()).norm(), kTol);
+  // handsim view of a pipeline run: its best executed grasp
+  const ViewSummary v = writeRunView(dir + "/run");
+  EXPECT_EQ(v.kind, "grasp");
+  EXPECT_TRUE(std::filesystem::exists(dir + "/run/view.html"));
   std::printf("1 px noise: pose error %.3f mm (bound %.1f), %.4f deg; executed eps %g, planned %g\n", oc.metric("pose_error_mm"),
               bound_mm, oc.metric("pose_error_deg"), oc.metric("best_executed_epsilon"), oc.metric("planned_epsilon"));
 }
@@ -118,6 +124,13 @@ TEST(PipelineKind, ACameraThatSeesTooFewFeaturesReportsALostTrack) {
   EXPECT_LT(oc.metric("visible_features"), 4);
   EXPECT_NE(oc.verdict.find("lost track"), std::string::npos) << oc.verdict;
   EXPECT_FALSE(std::filesystem::exists(dir + "/run/plan"));
+  // nothing to view: the error names the missing plan
+  try {
+    writeRunView(dir + "/run");
+    FAIL() << "expected ViewError";
+  } catch (const ViewError& e) {
+    EXPECT_NE(std::string(e.what()).find("plan/config.yaml"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PipelineKind, BadInputNamesTheKey) {
