@@ -107,11 +107,8 @@ SimulationOptions simulationOptions(const Config& cfg, ExperimentRun& run) {
   return so;
 }
 
-// meta.json: what ran, how it ended, what it wrote, the integrator's work, the metrics, the resolved config.
-ordered_json metaJson(const Config& cfg, const RunOptions& options, const RunOutcome& out, const std::string& traj,
-                      const ordered_json& files, size_t samples, const ordered_json& last_good,
-                      const SimulationResult& sim, const RunResults& res,
-                      const std::vector<std::string>& hand_warnings) {
+// meta.json's first entries: the sweep's run id and parameters, the toolkit version, the kind.
+ordered_json metaHead(const Config& cfg, const RunOptions& options) {
   ordered_json meta;
   if (!options.sweep_meta_json.empty()) {
     const ordered_json sm = ordered_json::parse(options.sweep_meta_json);
@@ -122,6 +119,15 @@ ordered_json metaJson(const Config& cfg, const RunOptions& options, const RunOut
   meta["handsim_version"] = HANDSIM_VERSION;
   meta["git_revision"] = HANDSIM_GIT_REV;
   meta["kind"] = cfg.kind;
+  return meta;
+}
+
+// meta.json: what ran, how it ended, what it wrote, the integrator's work, the metrics, the resolved config.
+ordered_json metaJson(const Config& cfg, const RunOptions& options, const RunOutcome& out, const std::string& traj,
+                      const ordered_json& files, size_t samples, const ordered_json& last_good,
+                      const SimulationResult& sim, const RunResults& res,
+                      const std::vector<std::string>& hand_warnings) {
+  ordered_json meta = metaHead(cfg, options);
   meta["status"] = out.status;
   meta["t_end_s"] = out.t_end_s;
   meta["reason"] = out.reason;
@@ -205,16 +211,7 @@ struct SampleFault {
 // on a full disk it may itself fail (then meta.partial.json keeps what was written).
 void writeAbortMeta(const fs::path& dir, const Config& cfg, const RunOptions& options, const std::string& status,
                     const std::string& reason, const std::string& traj, size_t samples, double t_s) {
-  ordered_json meta;
-  if (!options.sweep_meta_json.empty()) {
-    const ordered_json sm = ordered_json::parse(options.sweep_meta_json);
-    meta["run_index"] = sm["run_index"];
-    meta["run_id"] = sm["run_id"];
-    meta["sweep"] = sm;
-  }
-  meta["handsim_version"] = HANDSIM_VERSION;
-  meta["git_revision"] = HANDSIM_GIT_REV;
-  meta["kind"] = cfg.kind;
+  ordered_json meta = metaHead(cfg, options);
   meta["status"] = status;
   meta["t_end_s"] = t_s;
   meta["reason"] = reason;
