@@ -133,9 +133,12 @@ std::string sharedDir(const std::string& name) {
   return testing::TempDir() + "/handsim_engine_" + std::to_string(getpid()) + "/" + name;
 }
 
+// Written once per process (not "if absent": a folder left by an earlier process of the
+// same pid, e.g. from another checkout, must not be reused).
 std::string sweepConfigFile(const std::string& kind) {
+  static std::set<std::string> written;
   const std::string path = sharedDir(kind + ".yaml");
-  if (!fs::exists(path)) test::writeText(path, dump(sweepTree(kind)));
+  if (written.insert(path).second) test::writeText(path, dump(sweepTree(kind)));
   return path;
 }
 
