@@ -323,7 +323,10 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   out.warnings.insert(out.warnings.begin(), res.warnings.begin(), res.warnings.end());
   ordered_json files;
   files["trajectory.csv"] = fs::path(traj).filename().string();
-  for (const auto& [name, content] : res.files) {
+  for (const auto& file : res.files) {
+    // named copies, not structured bindings: C++17 lambdas cannot capture those (clang refuses)
+    const std::string& name = file.first;
+    const std::string& content = file.second;
     const std::string written = out.ok ? name : partialName(name);
     guarded([&] { writeFileAtomic((dir / written).string(), content, (dir / partialName(name)).string()); });
     files[name] = written;
