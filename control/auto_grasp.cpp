@@ -122,10 +122,11 @@ double AutoGraspController::qRef(const Mode& md, int a, double t, double* v_ref)
     hi = j.has_limits ? (j.upper - j.offset) / j.multiplier : INFINITY;
   }
   const double v = md.reversed ? -opt_.motors[a].velocity : opt_.motors[a].velocity;
-  // q_ref = q_anchor + v (t - t_anchor), clipped to [lo, hi]
-  const double q = m.anchor_q + v * (t - m.anchor_t);
+  // q_ref = q_anchor + v max(0, t - t_anchor), clipped to [lo, hi]
+  const bool started = t >= m.anchor_t;
+  const double q = m.anchor_q + (started ? v * (t - m.anchor_t) : 0.0);
   const double qc = std::clamp(q, std::min(lo, m.anchor_q), std::max(hi, m.anchor_q));
-  *v_ref = qc == q ? v : 0;
+  *v_ref = started && qc == q ? v : 0;
   return qc;
 }
 
@@ -192,7 +193,7 @@ void AutoGraspController::evalEvents(const SimTK::State& s, double* g) const {
 void AutoGraspController::onStart(SimTK::State& s) const {
   Mode& md = updMode(s);
   for (size_t a = 0; a < md.motors.size(); ++a) {
-    md.motors[a].anchor_t = s.getTime();
+    md.motors[a].anchor_t = std::max(s.getTime(), opt_.start_s);
     md.motors[a].anchor_q = s.getQ()[qa(a)];
   }
   latchContacts(s);

@@ -2,8 +2,8 @@
 // the BarrettHand breakaway clutch ([GraspIt] §4.2).
 //
 // Each actuated DOF ("motor") a is a torque-limited velocity servo on a ramping
-// reference:  q_ref(t) = q_anchor + v_a (t - t_anchor), clipped to the joint
-// limit,  tau_a = sat(Kp (q_ref - q_mot) + Kd (v_ref - q̇_mot), tau_max).
+// reference:  q_ref(t) = q_anchor + v_a max(0, t - t_anchor), clipped to the joint
+// limit (t_anchor: the run's start, or AutoGraspOptions::start_s if later),  tau_a = sat(Kp (q_ref - q_mot) + Kd (v_ref - q̇_mot), tau_max).
 // Auto-grasp rule: when a link touches the object, every motor driving a joint
 // before that link in its chain stops: its reference freezes at
 // max(q_ref, q_mot + tau_grip / Kp) (in the closing direction), so it holds
@@ -68,6 +68,9 @@ struct AutoGraspOptions {
   double leader_hold_kp_scale = 20;
   /// From this time on every motor opens at -v from where it is (tests re-engagement); +inf: never.
   double reverse_at_s = std::numeric_limits<double>::infinity();
+  /// The ramps start here (the motors hold their start position before: e.g.
+  /// while an arm carries the hand to the object); -inf: at the run's start.
+  double start_s = -std::numeric_limits<double>::infinity();
   LinkContactStatus contact_status;     ///< required
 };
 

@@ -1,5 +1,6 @@
 #include "control/impedance_control.h"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -39,9 +40,9 @@ Eigen::Vector3d eig(const SimTK::Vec3& v) { return Eigen::Vector3d(v[0], v[1], v
 CartesianImpedance::CartesianImpedance(const HandModel& plant, const StationTask& task,
                                        std::shared_ptr<const CartesianReference> reference,
                                        const ImpedanceGains& gains, TipForceSensor sensor,
-                                       const ControllerOptions& options)
+                                       const ControllerOptions& options, const ForceTrackingOptions& tracking)
     : HandController(plant, options), task_(task), reference_(std::move(reference)), gains_(gains),
-      sensor_(std::move(sensor)) {
+      sensor_(std::move(sensor)), tracking_(tracking) {
   const std::string what = "CartesianImpedance on '" + task.link + "'";
   if (!reference_) throw std::invalid_argument(what + ": no reference");
   const int k = static_cast<int>(task.axes_W.size());
@@ -64,6 +65,33 @@ CartesianImpedance::CartesianImpedance(const HandModel& plant, const StationTask
     throw std::invalid_argument(what + ": inertia shaping and force gains need a force sensor");
   if (!std::isfinite(gains.null_damping_Nms) || gains.null_damping_Nms < 0)
     throw std::invalid_argument(what + ": null-space damping must be finite and >= 0");
+  if (!std::isfinite(gains.sensor_lag_s) || gains.sensor_lag_s < 0)
+    throw std::invalid_argument(what + ": sensor lag must be finite and >= 0 s");
+  if (gains.sensor_lag_s > 0 && !sensor_) throw std::invalid_argument(what + ": a sensor lag needs a force sensor");
+  if (tracking.mode != ForceTracking::None) {
+    for (int i = 0; i < k; ++i)
+      if (Fd_[i] != 0) {
+        if (ft_axis_ >= 0) throw std::invalid_argument(what + ": force tracking needs F_d on one task axis, got several");
+        ft_axis_ = i;
+      }
+    if (ft_axis_ < 0) throw std::invalid_argument(what + ": force tracking needs a desired force F_d != 0 on a task axis");
+    ft_sign_ = Fd_[ft_axis_] > 0 ? 1 : -1;
+    if (!(K_[ft_axis_] > 0))
+      throw std::invalid_argument(what + ": force tracking with a reference needs stiffness > 0 on the force axis " +
+                                  std::to_string(ft_axis_));
+    if (!std::isfinite(tracking.environment_position_m))
+      throw std::invalid_argument(what + ": force tracking needs the environment position x_e (finite, m)");
+    if (!std::isfinite(tracking.environment_stiffness_N_per_m) || !(tracking.environment_stiffness_N_per_m > 0))
+      throw std::invalid_argument(what + ": force tracking needs an environment stiffness > 0 N/m (adaptive: the initial estimate)");
+    if (tracking.mode == ForceTracking::Adaptive) {
+      if (!std::isfinite(tracking.adaptation_rate_per_s) || !(tracking.adaptation_rate_per_s > 0))
+        throw std::invalid_argument(what + ": the adaptation rate must be finite and > 0 1/s");
+      if (!std::isfinite(tracking.adaptation_deadband_m) || !(tracking.adaptation_deadband_m > 0))
+        throw std::invalid_argument(what + ": the adaptation deadband must be finite and > 0 m");
+      if (!sensor_) throw std::invalid_argument(what + ": the adaptive stiffness estimate needs a force sensor");
+      K_floor_ = 1e-3 * tracking.environment_stiffness_N_per_m;
+    }
+  }
   const LinkInfo& li = controllerModel().copy().link(task.link);
   mobod_ = li.mobod;
   p_B_ = li.X_BL * task.p_L;
@@ -90,6 +118,43 @@ void CartesianImpedance::realizeTopology(SimTK::State& state) const {
   sc.Fcmd.resize(k);
   sc.tau.resize(na);
   scratch_index_ = allocateRunData(state, sc);
+  if (gains_.sensor_lag_s > 0) z_lag_ = plant().forces().allocateZ(state, SimTK::Vector(3, 0.0));
+  if (tracking_.mode == ForceTracking::Adaptive)
+    z_stiffness_ = plant().forces().allocateZ(state, SimTK::Vector(1, tracking_.environment_stiffness_N_per_m));
+}
+
+SimTK::Vec3 CartesianImpedance::sensedForce(const SimTK::State& plant_state) const {
+  if (z_lag_.isValid()) {
+    const SimTK::Vector& z = plant().forces().getZ(plant_state);
+    return SimTK::Vec3(z[z_lag_], z[z_lag_ + 1], z[z_lag_ + 2]);
+  }
+  return sensor_ ? sensor_(plant_state) : SimTK::Vec3(0);
+}
+
+double CartesianImpedance::stiffnessEstimate(const SimTK::State& plant_state) const {
+  if (z_stiffness_.isValid()) return plant().forces().getZ(plant_state)[z_stiffness_];
+  if (tracking_.mode == ForceTracking::KnownStiffness) return tracking_.environment_stiffness_N_per_m;
+  return NAN;
+}
+
+void CartesianImpedance::calcForce(const SimTK::State& state, SimTK::Vector_<SimTK::SpatialVec>& bodyForces,
+                                   SimTK::Vector_<SimTK::Vec3>& particleForces, SimTK::Vector& mobilityForces) const {
+  HandController::calcForce(state, bodyForces, particleForces, mobilityForces);
+  if (!z_lag_.isValid() && !z_stiffness_.isValid()) return;
+  const Scratch& sc = runData<Scratch>(state, scratch_index_);  // this evaluation's reading (computeCommand)
+  SimTK::Vector& zdot = plant().forces().updZDot(state);
+  if (z_lag_.isValid()) {
+    const SimTK::Vec3 F_s = sensedForce(state);
+    for (int c = 0; c < 3; ++c) zdot[z_lag_ + c] = (sc.F_raw_W[c] - F_s[c]) / gains_.sensor_lag_s;  // Ḟ_s = (F - F_s) / T
+  }
+  if (z_stiffness_.isValid()) {
+    // dK̂e/dt = γ δ (f - K̂e δ) / (δ² + δ0²) for δ > 0, held above the floor
+    const double K_hat = stiffnessEstimate(state), d = sc.delta_m, d0 = tracking_.adaptation_deadband_m;
+    const double f = ft_sign_ * sc.Fk[ft_axis_];
+    double rate = d > 0 ? tracking_.adaptation_rate_per_s * d * (f - K_hat * d) / (d * d + d0 * d0) : 0.0;
+    if (K_hat <= K_floor_ && rate < 0) rate = 0;
+    zdot[z_stiffness_] = rate;
+  }
 }
 
 // w (task wrench per axis), F (measured force per axis, from the plant) and the reference
@@ -101,10 +166,21 @@ void CartesianImpedance::taskWrench(const SimTK::State& s, const SimTK::State& p
   reference_->evaluate(s.getTime(), out.p_des_W[0], v_r, acc_r);
   const SimTK::MobilizedBody& body = m.matter().getMobilizedBody(mobod_);
   out.p_W[0] = body.findStationLocationInGround(s, p_B_);
+  if (ft_axis_ >= 0) {
+    // the force axis' reference: P_i p_r = x_e + s |F_d,i| / K̂e, P_i ṗ_r = P_i p̈_r = 0
+    const SimTK::Vec3 a_W(P_(ft_axis_, 0), P_(ft_axis_, 1), P_(ft_axis_, 2));
+    const double K_hat = std::max(stiffnessEstimate(plant_state), K_floor_);
+    const double x_r = tracking_.environment_position_m + Fd_[ft_axis_] / K_hat;
+    out.p_des_W[0] += (x_r - SimTK::dot(a_W, out.p_des_W[0])) * a_W;
+    v_r -= SimTK::dot(a_W, v_r) * a_W;
+    acc_r -= SimTK::dot(a_W, acc_r) * a_W;
+    sc.delta_m = ft_sign_ * (SimTK::dot(a_W, out.p_W[0]) - tracking_.environment_position_m);
+  }
   const Eigen::Vector3d v = eig(body.findStationVelocityInGround(s, p_B_));
   const Eigen::Vector3d e = eig(out.p_des_W[0] - out.p_W[0]), ed = eig(v_r) - v;
   a_r = eig(acc_r);
-  const Eigen::Vector3d F_W = sensor_ ? eig(sensor_(plant_state)) : Eigen::Vector3d::Zero();
+  sc.F_raw_W = sensor_ ? sensor_(plant_state) : SimTK::Vec3(0);
+  const Eigen::Vector3d F_W = eig(z_lag_.isValid() ? sensedForce(plant_state) : sc.F_raw_W);
   sc.Fk.noalias() = P_ * F_W;
   for (int i = 0; i < P_.rows(); ++i) {
     const bool position_axis = K_[i] > 0;
@@ -167,9 +243,9 @@ void CartesianImpedance::computeCommand(const SimTK::State& plant_state, Control
 CartesianImpedance& addCartesianImpedance(HandModel& plant, const StationTask& task,
                                           std::shared_ptr<const CartesianReference> reference,
                                           const ImpedanceGains& gains, TipForceSensor sensor,
-                                          const ControllerOptions& options) {
-  return addController(plant,
-                       new CartesianImpedance(plant, task, std::move(reference), gains, std::move(sensor), options));
+                                          const ControllerOptions& options, const ForceTrackingOptions& tracking) {
+  return addController(plant, new CartesianImpedance(plant, task, std::move(reference), gains, std::move(sensor),
+                                                     options, tracking));
 }
 
 double seriesSpringForce(double Kd_N_per_m, double Ke_N_per_m, double xd_minus_xe_m) {

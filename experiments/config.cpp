@@ -66,6 +66,13 @@ Section<ControllerConfig> controllerSection() {
   Section<MismatchConfig> mismatch;
   mismatch.num("mass_scale", &MismatchConfig::mass_scale, 1, Check::Positive)
       .num("length_scale", &MismatchConfig::length_scale, 1, Check::Positive);
+  using FS = ForceSensorConfig;
+  Section<FS> sensor;
+  sensor.choice("source", &FS::source, "contact", {"contact", "joint_torque"})
+      .num("noise_N", &FS::noise_N, 0, Check::NonNegative)
+      .num("period_s", &FS::period_s, 1e-3, Check::Positive)
+      .num("lag_s", &FS::lag_s, 0, Check::NonNegative)
+      .integer("seed", &FS::seed, 1, 0);
   Section<K> s;
   s.choice("kind", &K::kind, "joint_ct", {"joint_ct", "ik_cartesian", "task_space", "jacobian_transpose", "impedance", "none"})
       .optNum("omega_n_rad_per_s", &K::omega_n_rad_per_s, Check::Positive)
@@ -88,7 +95,13 @@ Section<ControllerConfig> controllerSection() {
       .choice("effort_limit", &K::effort_limit, "none", {"none", "urdf", "values"})
       .perJoint("effort_limit_Nm", &K::effort_limit_Nm)
       .num("null_space_damping_Nms", &K::null_space_damping_Nms, 0, Check::NonNegative)
-      .sub("mismatch", &K::mismatch, mismatch);
+      .sub("mismatch", &K::mismatch, mismatch)
+      .sub("force_sensor", &K::force_sensor, sensor)
+      .choice("force_tracking", &K::force_tracking, "none", {"none", "integral", "known_stiffness", "adaptive"})
+      .optNum("environment_stiffness_N_per_m", &K::environment_stiffness_N_per_m, Check::Positive)
+      .optNum("environment_position_mm", &K::environment_position_m, Check::Any, kMm)
+      .num("adaptation_rate_per_s", &K::adaptation_rate_per_s, 20, Check::Positive)
+      .num("adaptation_deadband_mm", &K::adaptation_deadband_m, 1e-3, Check::Positive, kMm);
   s.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, K& c) {
     const bool joint_gains = !c.kp.empty() || !c.kd.empty();
     if (c.omega_n_rad_per_s && joint_gains)
@@ -108,7 +121,9 @@ Section<ControllerConfig> controllerSection() {
         r.fail(n[k], p + "." + k, "only for kinds 'jacobian_transpose' and 'impedance' (kind is '" + c.kind + "')");
     if (n["joint_damping_Nms"] && !jt)
       r.fail(n["joint_damping_Nms"], p + ".joint_damping_Nms", "only for kind 'jacobian_transpose' (kind is '" + c.kind + "')");
-    for (const char* k : {"inertia_kg", "force_gain", "tip_force_W_N"})
+    for (const char* k : {"inertia_kg", "force_gain", "tip_force_W_N", "force_sensor", "force_tracking",
+                          "environment_stiffness_N_per_m", "environment_position_mm", "adaptation_rate_per_s",
+                          "adaptation_deadband_mm"})
       if (n[k] && !imp) r.fail(n[k], p + "." + k, "only for kind 'impedance' (kind is '" + c.kind + "')");
     if (n["null_space_damping_Nms"] && !task && !imp)
       r.fail(n["null_space_damping_Nms"], p + ".null_space_damping_Nms", "only for kinds 'task_space' and 'impedance' (kind is '" + c.kind + "')");
@@ -120,6 +135,19 @@ Section<ControllerConfig> controllerSection() {
     for (const char* k : {"omega_n_rad_per_s", "zeta", "kp", "kd", "reference", "time_constant_s", "move_time_s",
                           "effort_limit", "effort_limit_Nm", "mismatch"})
       if (n[k] && none) r.fail(n[k], p + "." + k, "not used by controller kind 'none'");
+    // force tracking ([Seraji1997]): what each mode needs
+    const bool known = c.force_tracking == "known_stiffness", adaptive = c.force_tracking == "adaptive";
+    if ((known || adaptive) && !c.environment_stiffness_N_per_m)
+      r.fail(n, p + ".environment_stiffness_N_per_m",
+             "required for force_tracking '" + c.force_tracking + "' (N/m: " + (known ? "K_e" : "the initial estimate") + ")");
+    if ((known || adaptive) && !c.environment_position_m)
+      r.fail(n, p + ".environment_position_mm",
+             "required for force_tracking '" + c.force_tracking + "' (mm: the environment's surface x_e on the force axis, World)");
+    for (const char* k : {"environment_stiffness_N_per_m", "environment_position_mm"})
+      if (n[k] && !known && !adaptive)
+        r.fail(n[k], p + "." + k, "only for force_tracking 'known_stiffness' or 'adaptive' (it is '" + c.force_tracking + "')");
+    for (const char* k : {"adaptation_rate_per_s", "adaptation_deadband_mm"})
+      if (n[k] && !adaptive) r.fail(n[k], p + "." + k, "only for force_tracking 'adaptive' (it is '" + c.force_tracking + "')");
     if (n["omega_n_rad_per_s"] && (jt || imp))
       r.fail(n["omega_n_rad_per_s"], p + ".omega_n_rad_per_s", "kind '" + c.kind + "' takes stiffness_N_per_m / damping_N_s_per_m");
   });
@@ -127,7 +155,10 @@ Section<ControllerConfig> controllerSection() {
   s.prune([](const K& c) {
     std::vector<std::string> drop;
     if (c.kind != "task_space" && c.kind != "impedance") drop.push_back("null_space_damping_Nms");
-    if (c.kind != "impedance") drop.push_back("tip_force_W_N");
+    if (c.kind != "impedance")
+      for (const char* k : {"tip_force_W_N", "force_sensor", "force_tracking"}) drop.push_back(k);
+    if (c.force_tracking != "adaptive")
+      for (const char* k : {"adaptation_rate_per_s", "adaptation_deadband_mm"}) drop.push_back(k);
     if (c.kind != "jacobian_transpose") drop.push_back("joint_damping_Nms");
     if (c.kind != "joint_ct") drop.push_back("targets_deg");
     if (c.kind == "none")

@@ -65,6 +65,15 @@ struct MismatchConfig {
   double length_scale = 1.0;        ///< controller's joint offsets × this
 };
 
+/// impedance: how the controller senses the tip force (config: controller.force_sensor).
+struct ForceSensorConfig {
+  std::string source = "contact";   ///< contact (the contact model's force) | joint_torque (J⁻ᵀ τ_ext)
+  double noise_N = 0;               ///< Gaussian noise std per World component (N)
+  double period_s = 1e-3;           ///< a new noise sample every period
+  double lag_s = 0;                 ///< first-order lag time constant (0: none)
+  long seed = 1;                    ///< noise seed
+};
+
 struct ControllerConfig {
   std::string kind = "joint_ct";    ///< joint_ct | ik_cartesian | task_space | jacobian_transpose | impedance | none
   std::optional<double> omega_n_rad_per_s;  ///< with zeta: Kp = ωn², Kd = 2ζωn (joint or task axes)
@@ -85,6 +94,12 @@ struct ControllerConfig {
   PerJoint effort_limit_Nm;
   double null_space_damping_Nms = 0;        ///< task_space, impedance: null-space damping c
   MismatchConfig mismatch;
+  ForceSensorConfig force_sensor;           ///< impedance: the tip-force sensor
+  std::string force_tracking = "none";      ///< impedance: none | integral | known_stiffness | adaptive
+  std::optional<double> environment_stiffness_N_per_m;  ///< known_stiffness: K_e; adaptive: K̂e(0)
+  std::optional<double> environment_position_m;         ///< config: environment_position_mm, x_e on the force axis
+  double adaptation_rate_per_s = 20;        ///< adaptive: γ
+  double adaptation_deadband_m = 1e-6;      ///< adaptive: δ0 (config: adaptation_deadband_mm)
 };
 
 /// The contact law shared by all objects and kinds.

@@ -1,6 +1,7 @@
 #include "experiments/kinds.h"
 
 #include "experiments/experiment.h"
+#include "experiments/kinds/arm.h"
 #include "experiments/kinds/grasp.h"
 #include "experiments/kinds/pipeline.h"
 #include "experiments/kinds/plan.h"
@@ -15,7 +16,7 @@ namespace {
 // A new kind: one file in experiments/kinds/ and one line here.
 const std::vector<const ExperimentKind*>& registry() {
   static const std::vector<const ExperimentKind*> kinds{&trajectoryKind(), &graspKind(), &teleopKind(), &tendonKind(), &planKind(),
-                                                                  &pipelineKind()};
+                                                                  &pipelineKind(), &armKind()};
   return kinds;
 }
 

@@ -182,6 +182,7 @@ struct Frame {
   double t = 0;
   std::vector<SimTK::Transform> X_WL;
   std::vector<Arrow> arrows;
+  std::vector<SimTK::Transform> X_WO;  // poses of the objects whose motion the run recorded (kind arm), else empty
 };
 
 // Everything the page draws, before it becomes JSON.
@@ -401,6 +402,18 @@ fs::path trajectoryFile(const fs::path& dir) {
   return completeOrPartial(dir, "trajectory");
 }
 
+// The object's pose per frame when trajectory.csv records it (kind arm: object_x_m ... object_yaw_rad).
+void recordedObjectPoses(const CsvFile& csv, const std::vector<size_t>& rows, ViewData& d) {
+  std::vector<int> c;
+  for (const char* n : {"object_x_m", "object_y_m", "object_z_m", "object_roll_rad", "object_pitch_rad", "object_yaw_rad"})
+    c.push_back(csv.col(n));
+  if (std::find(c.begin(), c.end(), -1) != c.end()) return;
+  for (size_t k = 0; k < rows.size(); ++k) {
+    const size_t r = rows[k];
+    d.frames[k].X_WO = {poseOf({csv.num(r, c[0]), csv.num(r, c[1]), csv.num(r, c[2])}, {csv.num(r, c[3]), csv.num(r, c[4]), csv.num(r, c[5])})};
+  }
+}
+
 // Largest |fn| of all frames and the frame's time.
 std::pair<double, double> peakForce(const ViewData& d) {
   double peak = 0, t = 0;
@@ -429,7 +442,13 @@ json viewJson(const ViewData& d, const HandModel& model, const Config& cfg, cons
     for (const SimTK::Transform& X : f.X_WL) poses.push_back(poseJson(X));
     for (const Arrow& a : f.arrows)
       arrows.push_back({r6(a.p_W[0]), r6(a.p_W[1]), r6(a.p_W[2]), r6(a.d_W[0]), r6(a.d_W[1]), r6(a.d_W[2]), a.fn_N, a.name});
-    frames.push_back({{"t", f.t}, {"links", poses}, {"arrows", arrows}});
+    json frame = {{"t", f.t}, {"links", poses}, {"arrows", arrows}};
+    if (!f.X_WO.empty()) {
+      json objs = json::array();
+      for (const SimTK::Transform& X : f.X_WO) objs.push_back(poseJson(X));
+      frame["objects"] = objs;
+    }
+    frames.push_back(frame);
   }
   return {{"title", title}, {"kind", d.kind}, {"time_label", d.time_label}, {"warning", d.warning},
           {"force_scale_m_per_N", sum.force_scale_m_per_N}, {"peak_fn_N", sum.peak_fn_N}, {"peak_time_s", sum.peak_time_s},
@@ -503,9 +522,11 @@ ViewSummary writeRunView(const std::string& run_dir, const ViewOptions& opt) {
     trajectoryFrames(vm, csv, opt, d, rows);
     if (cfg.kind == "grasp") graspArrows(dir, cfg, d);
     if (cfg.kind == "tendon") tendonExtras(dir, *vm.model, csv, rows, d);
+    recordedObjectPoses(csv, rows, d);
   }
   for (const ObjectConfig& o : cfg.objects)
-    if (!o.fixed) d.warning = "free objects are drawn at their initial pose (the run does not record their motion)";
+    if (!o.fixed && (d.frames.empty() || d.frames.front().X_WO.empty()))
+      d.warning = "free objects are drawn at their initial pose (the run does not record their motion)";
   ViewSummary sum;
   sum.kind = cfg.kind;
   sum.frames = static_cast<int>(d.frames.size());

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -48,6 +49,25 @@ inline CliResult runCli(const std::string& args, const std::string& env = "") {
   while (fgets(buf.data(), buf.size(), p)) out += buf.data();
   const int st = pclose(p);
   return {WEXITSTATUS(st), out};
+}
+
+/// The rows of a CSV file (no quoted commas) as column name -> text.
+inline std::vector<std::map<std::string, std::string>> csvRows(const std::string& path) {
+  std::stringstream in(slurp(path));
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> names;
+  std::stringstream hs(line);
+  for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
+  std::vector<std::map<std::string, std::string>> rows;
+  while (std::getline(in, line)) {
+    std::stringstream ls(line);
+    std::map<std::string, std::string> r;
+    size_t k = 0;
+    for (std::string f; std::getline(ls, f, ',') && k < names.size(); ++k) r[names[k]] = f;
+    rows.push_back(r);
+  }
+  return rows;
 }
 
 inline std::string urdf(const std::string& file) { return std::string(HANDSIM_SOURCE_DIR) + "/model/hands/" + file; }

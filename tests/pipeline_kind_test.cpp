@@ -89,15 +89,10 @@ TEST(PipelineKind, NoisyPoseErrorIsBoundedAndReachesTheExecution) {
   // X_OestH = X_OestW X_WOtrue X_OtrueH must be the planned X_OH
   const SimTK::Transform X_OtrueH = ~X_WOexec * X_WH;
   const SimTK::Transform X_OestH = ~X_WOest * X_WOtrue * X_OtrueH;
-  // rank 1 of grasps.csv: header line, first row
-  std::stringstream in(test::slurp(dir + "/run/plan/grasps.csv"));
-  std::string header_line, row_line, f;
-  std::getline(in, header_line);
-  std::getline(in, row_line);
-  std::vector<std::string> h, r;
-  for (std::stringstream hs(header_line); std::getline(hs, f, ',');) h.push_back(f);
-  for (std::stringstream rs(row_line); std::getline(rs, f, ',');) r.push_back(f);
-  auto col = [&](const std::string& n) { return std::stod(r.at(std::find(h.begin(), h.end(), n) - h.begin())); };
+  // rank 1 of grasps.csv
+  const auto rows = test::csvRows(dir + "/run/plan/grasps.csv");
+  ASSERT_FALSE(rows.empty());
+  auto col = [&](const std::string& n) { return std::stod(rows.front().at(n)); };
   const SimTK::Vec3 u(std::sin(col("axis_theta_rad")) * std::cos(col("axis_phi_rad")),
                       std::sin(col("axis_theta_rad")) * std::sin(col("axis_phi_rad")), std::cos(col("axis_theta_rad")));
   const SimTK::Transform X_OH = SimTK::Transform(SimTK::Rotation(col("angle_rad"), SimTK::UnitVec3(u)),
@@ -151,5 +146,27 @@ TEST(PipelineKind, BadInputNamesTheKey) {
     FAIL() << "expected ConfigError";
   } catch (const ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("pipeline.camera"), std::string::npos) << e.what();
+  }
+}
+
+TEST(PipelineKind, ShippedArmConfigRunsTheWholeLoop) {
+  // see, estimate, plan, grasp with the arm, servo, monitor: vision_arm_mug.yaml as shipped
+  const std::string dir = test::freshDir("whole_loop");
+  const RunOutcome oc = runExperiment(loadConfig(test::shippedConfig("vision_arm_mug.yaml")), dir);
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  EXPECT_GE(oc.metric("arm_rank"), 1) << oc.verdict;
+  EXPECT_EQ(oc.metric("arm_dropped"), 0) << oc.verdict;
+  EXPECT_EQ(oc.metric("arm_goals_reached"), 1) << oc.verdict;
+  constexpr double kGoalTol_mm = 5;
+  EXPECT_LT(oc.metric("arm_final_goal_error_mm"), kGoalTol_mm) << oc.verdict;
+  // the arm executed the grasp relative to the estimate: its config holds X_WOest and the true pose
+  const json pe = readJson(dir + "/pose_estimate.json");
+  const std::string folder = pe["arm"].back()["folder"].get<std::string>();
+  const YAML::Node ac = readConfigYaml(dir + "/" + folder + "/config.yaml");
+  constexpr double kPoseTol_mm = 1e-9;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(ac["arm"]["object_estimate"]["position_mm"][i].as<double>(), pe["estimated_X_WO"]["position_mm"][i].get<double>(),
+                kPoseTol_mm);
+    EXPECT_NEAR(ac["objects"][0]["position_mm"][i].as<double>(), pe["true_X_WO"]["position_mm"][i].get<double>(), kPoseTol_mm);
   }
 }

@@ -36,23 +36,6 @@ RunOutcome run(const YAML::Node& root, const std::string& file, const std::strin
 }
 
 // rows of a CSV as column -> text
-std::vector<std::map<std::string, std::string>> csvRows(const std::string& path) {
-  std::stringstream in(test::slurp(path));
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> names;
-  std::stringstream hs(line);
-  for (std::string f; std::getline(hs, f, ',');) names.push_back(f);
-  std::vector<std::map<std::string, std::string>> rows;
-  while (std::getline(in, line)) {
-    std::stringstream ls(line);
-    std::map<std::string, std::string> r;
-    size_t k = 0;
-    for (std::string f; std::getline(ls, f, ',') && k < names.size(); ++k) r[names[k]] = f;
-    rows.push_back(r);
-  }
-  return rows;
-}
 
 // The best grasp rebuilt from grasps.csv: pose X_OH = (R(u(θ, φ), α), t) and the
 // closed joints; every box-face point of every link (all faces, the config's
@@ -60,7 +43,7 @@ std::vector<std::map<std::string, std::string>> csvRows(const std::string& path)
 // inner-face points within kContact_m of it must be the row's num_contacts.
 void checkBestGraspIsLegal(const std::string& file, const std::string& out) {
   const Config cfg = parseConfig(shipped(file), test::shippedConfig(file));
-  const auto rows = csvRows(out + "/grasps.csv");
+  const auto rows = test::csvRows(out + "/grasps.csv");
   ASSERT_FALSE(rows.empty());
   const auto& r = rows.front();
   auto num = [&](const std::string& c) { return std::stod(r.at(c)); };
@@ -170,7 +153,7 @@ TEST(PlanKind, SameSeedSameFilesOtherSeedOtherSearch) {
     EXPECT_NE(test::slurp(a + "/" + f), test::slurp(c + "/" + f)) << f;
   }
   // plan.csv: one row per step and restart
-  EXPECT_EQ(csvRows(a + "/plan.csv").size(), 600u);
+  EXPECT_EQ(test::csvRows(a + "/plan.csv").size(), 600u);
 }
 
 TEST(PlanKind, ShippedConfigsFindForceClosureGraspsOfTheMugAndTheHandset) {
@@ -180,7 +163,7 @@ TEST(PlanKind, ShippedConfigsFindForceClosureGraspsOfTheMugAndTheHandset) {
     ASSERT_TRUE(oc.ok) << file << ": " << oc.reason;
     EXPECT_GE(oc.metric("force_closure_grasps"), 1) << file;
     EXPECT_GT(oc.metric("best_epsilon"), 0) << file;
-    const auto rows = csvRows(out + "/grasps.csv");
+    const auto rows = test::csvRows(out + "/grasps.csv");
     ASSERT_FALSE(rows.empty());
     EXPECT_EQ(rows.front().at("force_closure"), "1") << file;
     checkBestGraspIsLegal(file, out);
@@ -215,7 +198,7 @@ TEST(PlanKind, AFrictionlessExecutionOfAMugGraspIsFlaggedNotHeld) {
   root["plan"]["execute"]["config"] = exec_file;
   const RunOutcome oc = run(root, "barrett_plan_mug.yaml", dir + "/plan");
   ASSERT_TRUE(oc.ok) << oc.reason;
-  const auto rows = csvRows(dir + "/plan/grasps.csv");
+  const auto rows = test::csvRows(dir + "/plan/grasps.csv");
   ASSERT_FALSE(rows.empty());
   EXPECT_EQ(rows.front().at("executed_status"), "ok");
   EXPECT_EQ(rows.front().at("executed_force_closure"), "0");

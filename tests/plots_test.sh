@@ -181,6 +181,42 @@ grasp_sweep(os.path.join(root, "grasp_sweep"), ["objects.0.position_mm.1", "obje
 grasp_sweep(os.path.join(root, "grasp_sweep_mu"), ["objects.0.mu"],
             [([m], 20 if m != "0.2" else 0, float(m)) for m in ("0.2", "0.5", "0.8", "1.1")], fail_at=2)
 EOF
+# Vision: a pipeline run (features.csv, pose_estimate.json) and an arm run (trajectory.csv,
+# monitor.json) of a cube seen by a camera 2 m away, in the formats kinds pipeline and arm write.
+"$py" - "$tmp" <<'EOF' || { echo "FAIL synthetic vision data generation"; exit 1; }
+import json, math, os, sys
+root = sys.argv[1]
+cam = {"fx_px": 2500, "fy_px": 2500, "cx_px": 320, "cy_px": 240, "width_px": 640, "height_px": 480,
+       "X_WC": {"position_mm": [2000, 0, 0], "rpy_deg": [-90, 0, 90]}}  # looking along -x_W
+cube = [[sx * 0.04, sy * 0.04, sz * 0.04] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]
+def uv(p):  # this camera: x_C = -y_W, y_C = -z_W, z_C = 2 - x_W
+    Z = 2.0 - p[0]
+    return 2500 * -p[1] / Z + 320, 2500 * -p[2] / Z + 240
+d = os.path.join(root, "vision_pipeline"); os.makedirs(d)
+with open(os.path.join(d, "features.csv"), "w") as f:
+    f.write("feature,px_O_m,py_O_m,pz_O_m,visible,u_true_px,v_true_px,u_measured_px,v_measured_px\n")
+    for i, p in enumerate(cube):
+        u, v = uv(p)
+        f.write(f"{i},{p[0]!r},{p[1]!r},{p[2]!r},1,{u!r},{v!r},{u + 0.3!r},{v - 0.2!r}\n")
+pose0 = {"position_mm": [0, 0, 0], "rpy_deg": [0, 0, 0]}
+est = {"position_mm": [1.0, -0.5, 0.2], "rpy_deg": [0.1, 0, 0.2]}
+json.dump({"camera": cam, "true_X_WO": pose0, "estimated_X_WO": est, "error_X_OtrueOest": est},
+          open(os.path.join(d, "pose_estimate.json"), "w"))
+d = os.path.join(root, "vision_arm"); os.makedirs(d)
+goals = [{"position_mm": [0, 100, 50], "rpy_deg": [0, 0, 0]}, {"position_mm": [0, 150, 100], "rpy_deg": [0, 0, 15]}]
+json.dump({"camera": cam, "features_O_m": cube, "goals_X_WO": goals, "times_s": {"grasp": 0.5, "closed": 1.0, "lifted": 1.5}},
+          open(os.path.join(d, "monitor.json"), "w"))
+with open(os.path.join(d, "trajectory.csv"), "w") as f:
+    f.write("time_s,phase,goal,image_error_px,visible_features,goal_error_m,slip_m,contacts,"
+            "object_x_m,object_y_m,object_z_m,object_roll_rad,object_pitch_rad,object_yaw_rad\n")
+    for k in range(401):
+        t = k * 0.01
+        ph = 0 if t < 0.3 else 1 if t < 0.5 else 2 if t < 1.0 else 3 if t < 1.5 else 4
+        g = 0 if t < 2.8 else 1
+        e = float("nan") if ph < 4 else 150 * math.exp(-1.5 * (t - (1.5 if g == 0 else 2.8)))
+        y = 0.1 * (1 - math.exp(-1.5 * max(0, t - 1.5)))
+        f.write(f"{t!r},{ph},{g},{e!r},8,{e * 1e-4!r},{1e-4 * t!r},6,0.0,{y!r},0.05,0.0,0.0,0.0\n")
+EOF
 ok "synthetic inputs in $tmp"
 
 paper() { "$py" "$root/plots/paper_figures.py" "$@"; }
@@ -201,6 +237,8 @@ generate() {  # output folder
   sweepfig "$tmp/grasp_sweep_mu" --out "$o/grasp_mu" >>"$o.log" 2>&1 || rc=1
   "$py" "$root/plots/force_figures.py" --position "$tmp/contact" --force "$tmp/planar" --out "$o/force" \
     >>"$o.log" 2>&1 || rc=1
+  "$py" "$root/plots/vision_figures.py" "$tmp/vision_pipeline" --out "$o/vision" >>"$o.log" 2>&1 || rc=1
+  "$py" "$root/plots/vision_figures.py" "$tmp/vision_arm" --out "$o/vision_arm" >>"$o.log" 2>&1 || rc=1
   return $rc
 }
 
@@ -221,7 +259,8 @@ sweep_metric/sweep_peak_force.png sweep_metric/sweep_heatmap_steady_fn_N.png
 grasp/grasp_sweep_epsilon.png grasp/grasp_sweep_epsilon.pdf grasp/sweep_heatmap_epsilon.png
 grasp_volume/grasp_sweep_epsilon.png grasp_volume/sweep_heatmap_volume.png
 grasp_mu/grasp_sweep_epsilon.png
-force/force_control_comparison.png"
+force/force_control_comparison.png
+vision/camera_view.png vision_arm/arm_camera_view.png vision_arm/servo_error.png"
 png_sig=$(printf '\211PNG\r\n\032\n' | od -An -tx1 | tr -d ' \n')
 for f in $expected; do
   p="$tmp/out1/$f"
@@ -268,6 +307,8 @@ expect_error "metric list in the message" "epsilon, volume" sweepfig "$tmp/grasp
 expect_error "missing grasp summary names the path" "$tmp/empty_run" sweepfig "$tmp/empty_run" --out "$tmp/x"
 expect_error "unknown --x" "controller.nope" sweepfig "$tmp/sweep" --x controller.nope --out "$tmp/x"
 expect_error "contact figure on a run without contacts" "_fn_N" paper --joint "$tmp/barrett" --contact "$tmp/barrett" --out "$tmp/x"
+expect_error "vision figure: neither a pipeline nor an arm run" "$tmp/empty_run" "$py" "$root/plots/vision_figures.py" \
+  "$tmp/empty_run" --out "$tmp/x"
 [ ! -e "$tmp/x" ] && ok "no output written on bad input" || bad "output written despite bad input"
 
 if [ -n "${PLOTS_TEST_KEEP:-}" ]; then  # keep the figures for a look

@@ -60,6 +60,12 @@ grasp:
     grip_torque_Nm: 0.3           # holding torque of a motor stopped by a contact
     breakaway: [f1_j3, f2_j3, f3_j3]
     breakaway_torque_Nm: 0.4      # clutch slips above this motor torque
+  # grip_force:                   # optional: regulate each finger's normal force after contact (control/grip_force.h)
+  #   motors: [f1_j2, f2_j2, f3_j2] # one closing motor per finger (its links' contacts are the finger's)
+  #   setpoint_N: 3                 # Σ Fn per finger
+  #   integral_gain_Nm_per_Ns: 2    # k_i: dτ/dt = k_i (F_set - F) once the finger has touched
+  #   torque_limit_Nm: 1            # |τ| of the added torque (anti-windup)
+  #                                 # (with breakaway clutches the torque reaches only the leader's links)
   cone_edges: 8
   sample_volume: false            # grasp.csv volume: nan (quality.json has it); true: the full hull every sample
   quality_tolerance: 0             # > 0: reuse the last sample's quality while no edge wrench moves more (|Δε| <= it)

@@ -39,6 +39,20 @@ controller:
   # inertia_kg: [0.05, 0.05]   #   M_d per task axis (inertia shaping; absent: the finger's own)
   # force_gain: [19, 0]        #   kf per task axis: gain on the force error (tip force from the contact model)
   # tip_force_W_N: [5, 0, 0]   #   desired force of the tip on the objects (World, N); barrett_paper_force.yaml
+  # force_sensor:              #   impedance: how the controller senses the tip force
+  #   source: contact          #     contact (the contact model's force) | joint_torque (F = J⁻ᵀ τ_ext)
+  #   noise_N: 0               #     Gaussian noise std per World component (N), a new draw every period_s
+  #   period_s: 0.001
+  #   lag_s: 0                 #     first-order lag time constant (s); 0: none
+  #   seed: 1
+  # force_tracking: none       #   none (the target on every axis; a force axis integrates the force error)
+  #                            #   | integral (the same, checked: a stiffness-0 axis along tip_force_W_N)
+  #                            #   | known_stiffness (x_r = x_e + F_d / Ke on the force axis)
+  #                            #   | adaptive (x_r = x_e + F_d / K̂e, K̂e estimated; barrett_paper_force_adaptive.yaml)
+  # environment_position_mm: 62           #   known_stiffness, adaptive: x_e on the force axis (World)
+  # environment_stiffness_N_per_m: 1.0e4  #   known_stiffness: Ke; adaptive: the initial estimate
+  # adaptation_rate_per_s: 20  #   adaptive: γ (K̂e within 1 % of its initial error after ln(100)/γ in contact)
+  # adaptation_deadband_mm: 0.001  #   adaptive: δ0 of the normalised gradient law
   reference: exponential       # exponential ([Barrett2013] eq. 17) | step | quintic
   time_constant_s: 0.1         # exponential T
   move_time_s: 1.0             # quintic duration

@@ -5,7 +5,7 @@
 # in the dynamics with the hand placed relative to the *estimated* mug while
 # the mug stays where it truly is. pose_estimate.json, features.csv, and plan/
 # (the plan run and its execute/rank_N). vision_noise_sweep.yaml sweeps the noise.
-# Not yet: the arm (Puma 560), visual servoing, the monitor ([VisionGrasp] steps 4-5).
+# The arm (Puma 560), visual servoing and the monitor ([VisionGrasp] steps 4-5): vision_arm_mug.yaml.
 # Run: handsim run experiments/configs/vision_mug.yaml
 kind: pipeline
 duration_s: 0.001                 # no dynamics of its own

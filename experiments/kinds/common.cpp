@@ -151,4 +151,49 @@ nlohmann::ordered_json numberOrNull(double v) {
   return std::isfinite(v) ? nlohmann::ordered_json(v) : nlohmann::ordered_json(nullptr);
 }
 
+std::vector<GraspContact> activeGraspContacts(const HandModel& model, const SimTK::State& s, const PlacedObject& object,
+                                              const std::vector<ContactReport>& rep, const std::vector<double>& point_mu,
+                                              std::vector<int>* which) {
+  std::vector<GraspContact> out;
+  const SimTK::Transform X_WO = objectPoseInWorld(model, s, object);
+  for (size_t i = 0; i < rep.size(); ++i) {
+    if (!rep[i].active) continue;
+    GraspContact g;
+    const SimTK::Vec3 p_O = ~X_WO * rep[i].p_WContact, n_O = -(~X_WO.R() * rep[i].n_W);
+    g.p_O = {p_O[0], p_O[1], p_O[2]};
+    g.n_O = Eigen::Vector3d(n_O[0], n_O[1], n_O[2]).normalized();
+    g.mu = point_mu[i];
+    out.push_back(g);
+    if (which) which->push_back(static_cast<int>(i));
+  }
+  return out;
+}
+
+EventFunctions concatenateEvents(std::vector<EventFunctions> parts) {
+  EventFunctions ev;
+  std::vector<int> offset;
+  for (const EventFunctions& p : parts) {
+    if (p.num_monitored > 0) throw std::invalid_argument("concatenateEvents: a part has maximum monitors");
+    offset.push_back(ev.count);
+    ev.count += p.count;
+  }
+  ev.eval = [parts, offset](const SimTK::State& s, double* g) {
+    for (size_t k = 0; k < parts.size(); ++k)
+      if (parts[k].eval) parts[k].eval(s, g + offset[k]);
+  };
+  ev.on_start = [parts](SimTK::State& s) {
+    for (const EventFunctions& p : parts)
+      if (p.on_start) p.on_start(s);
+  };
+  ev.on_root = [parts, offset](SimTK::State& s, const int* dirs) {
+    for (size_t k = 0; k < parts.size(); ++k)
+      if (parts[k].on_root) parts[k].on_root(s, dirs + offset[k]);
+  };
+  ev.on_end = [parts](SimTK::State& s) {
+    for (const EventFunctions& p : parts)
+      if (p.on_end) p.on_end(s);
+  };
+  return ev;
+}
+
 }  // namespace handsim

@@ -9,6 +9,8 @@
 #include <vector>
 
 #include "contact/contact_force.h"
+#include "contact/contact_object.h"
+#include "contact/friction_cone.h"
 #include "experiments/config.h"
 #include "model/hand_model.h"
 #include "model/urdf_loader.h"
@@ -53,6 +55,30 @@ void initialActuatedState(const Config& cfg, const HandModel& model, SimTK::Vect
 std::vector<ContactPointSpec> sampledContactPoints(const Config& cfg, const HandDescription& desc,
                                                    const std::function<double(const std::string&)>& mu_of,
                                                    std::vector<std::string>* point_links = nullptr);
+
+/// The active pairs of `rep` (ContactModel::report at `state`) as grasp
+/// contacts in the frame O of `object`: p_O, inward normal n_O = -R_OW n_W, mu
+/// = point_mu[i]; `which`: their report indices. State realized to Position.
+std::vector<GraspContact> activeGraspContacts(const HandModel& model, const SimTK::State& state, const PlacedObject& object,
+                                              const std::vector<ContactReport>& rep, const std::vector<double>& point_mu,
+                                              std::vector<int>* which = nullptr);
+
+/// The switching functions of a controller with eventCount / evalEvents /
+/// onStart / onRoot (control/auto_grasp.h, control/arm_servo.h) as EventFunctions.
+template <class C>
+EventFunctions controllerEvents(const C* c) {
+  EventFunctions ev;
+  ev.count = c->eventCount();
+  ev.eval = [c](const SimTK::State& s, double* g) { c->evalEvents(s, g); };
+  ev.on_start = [c](SimTK::State& s) { c->onStart(s); };
+  ev.on_root = [c](SimTK::State& s, const int* dirs) { c->onRoot(s, dirs); };
+  return ev;
+}
+
+/// One EventFunctions of several, in order: g = (g of parts[0], g of parts[1], ...);
+/// on_start, on_root and on_end call each part's (with its slice of dirs). The parts
+/// must have no maximum monitors (throws std::invalid_argument otherwise).
+EventFunctions concatenateEvents(std::vector<EventFunctions> parts);
 
 /// Names of the actuated joints, in actuated order.
 std::vector<std::string> actuatedNames(const HandModel& model);

@@ -9,9 +9,11 @@
 #include "contact/grasp_wrench_space.h"
 #include "contact/link_contact_points.h"
 #include "control/auto_grasp.h"
+#include "control/grip_force.h"
 #include "experiments/config_schema.h"
 #include "experiments/experiment.h"
 #include "experiments/kinds/common.h"
+#include "experiments/kinds/grip.h"
 
 using nlohmann::ordered_json;
 
@@ -42,6 +44,7 @@ struct GraspConfig : KindConfig {
   GraspMaterials materials;
   std::string friction = "table";                     ///< table | object
   AutoGraspConfig auto_grasp;
+  std::optional<GripForceConfig> grip_force;
   long cone_edges = kDefaultConeEdges;
   bool sample_volume = false;      ///< grasp.csv: the GWS volume at every sample (the full hull) or NaN
   double quality_tolerance = 0;    ///< reuse the last sample's quality while no edge wrench moved more
@@ -86,6 +89,7 @@ Section<GraspConfig> graspSection() {
   s.sub("materials", &GraspConfig::materials, m)
       .choice("friction", &GraspConfig::friction, "table", {"table", "object"})
       .sub("auto_grasp", &GraspConfig::auto_grasp, a)
+      .optSub("grip_force", &GraspConfig::grip_force, gripForceSection())
       .integer("cone_edges", &GraspConfig::cone_edges, kDefaultConeEdges, 3)
       .flag("sample_volume", &GraspConfig::sample_volume, false)
       .num("quality_tolerance", &GraspConfig::quality_tolerance, 0, Check::NonNegative);
@@ -99,6 +103,8 @@ struct GraspRun : ExperimentRun {
   std::unique_ptr<HandModel> plant;
   std::unique_ptr<ContactModel> contacts;
   AutoGraspController* grasp = nullptr;
+  GripForceRegulator* grip = nullptr;      // grasp.grip_force (owned by the plant's force subsystem)
+  std::vector<int> point_finger;           // per contact point: index into grip_force.motors, -1: none
   std::vector<std::string> point_link, motors, link_names;
   std::vector<std::string> velocity_from;  // per motor: "config" or "default" (defaultClosingVelocity)
   std::vector<double> velocity;            // per motor: closing velocity (rad/s | m/s)
@@ -188,6 +194,19 @@ AutoGraspOptions autoGraspOptions(const Config& cfg, GraspRun& run, const SimTK:
   return ao;
 }
 
+// grasp.grip_force (experiments/kinds/grip.h)
+void addGripForce(const Config& cfg, GraspRun& run) {
+  run.grip = &addGripForce(cfg, "grasp.grip_force", *run.plant, *run.gc->grip_force, run.contacts.get(), run.point_link,
+                           run.velocity, run.point_finger);
+}
+
+// The internal-force split of the active contacts (experiments/kinds/grip.h).
+InternalForceSplit contactForceSplit(const GraspRun& run, const SimTK::State& s, const std::vector<ContactReport>& rep,
+                                     Eigen::MatrixXd* G_out = nullptr) {
+  return contactForceSplit(*run.plant, s, run.contacts->objects().front(), SimTK::Vec3(run.p_OCog[0], run.p_OCog[1], run.p_OCog[2]),
+                           rep, G_out);
+}
+
 // The object must start clear of the hand: no contact point inside it, its centre in no link box or mesh hull.
 void checkClearAtStart(const Config& cfg, const HandDescription& desc, const GraspRun& run, const ContactObjectSpec& obj) {
   try {
@@ -245,6 +264,7 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
   } catch (const std::invalid_argument& e) {
     configFail(cfg, run->grasp ? "grasp.auto_grasp" : "objects.0", e.what());
   }
+  if (run->gc->grip_force) addGripForce(cfg, *run);
   model.finalize();
   run->s0 = model.makeState();
   setActuatedQ(model, run->s0, q0);
@@ -259,25 +279,7 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
 
 EventFunctions GraspRun::events() const {
   // the contact pairs' signed distances, then the auto-grasp's
-  const EventFunctions ce = contacts->eventFunctions();
-  const AutoGraspController* ag = grasp;
-  const int nce = ce.count;
-  EventFunctions ev;
-  ev.count = nce + ag->eventCount();
-  ev.eval = [ce, ag, nce](const SimTK::State& s, double* g) {
-    ce.eval(s, g);
-    ag->evalEvents(s, g + nce);
-  };
-  ev.on_start = [ce, ag](SimTK::State& s) {
-    ce.on_start(s);
-    ag->onStart(s);
-  };
-  ev.on_root = [ce, ag, nce](SimTK::State& s, const int* dirs) {
-    ce.on_root(s, dirs);
-    ag->onRoot(s, dirs + nce);
-  };
-  ev.on_end = ce.on_end;
-  return ev;
+  return concatenateEvents({contacts->eventFunctions(), controllerEvents(grasp)});
 }
 
 std::vector<std::string> GraspRun::columns() const {
@@ -287,24 +289,19 @@ std::vector<std::string> GraspRun::columns() const {
   for (size_t a = 0; a < motors.size(); ++a) h.push_back(motors[a] + (motor_prismatic[a] ? "_force_N" : "_tau_Nm"));
   for (const auto& n : motors) h.push_back(n + "_stopped");
   for (const auto& f : gc->auto_grasp.breakaway) h.push_back(f + "_engaged");
+  if (grip) {
+    for (const auto& m : gc->grip_force->motors) h.push_back(m + "_grip_fn_N");
+    for (const auto& m : gc->grip_force->motors) h.push_back(m + "_grip_tau_Nm");
+    h.push_back("internal_force_N");   // |f_int|: the contact forces in the null space of G
+    h.push_back("balancing_force_N");  // |f_b| = |G⁺ G f|: the part that makes the net wrench
+  }
   return h;
 }
 
-// Active contacts in the object frame: p_O, inward normal n_O = -R_OW n_W.
+// Active contacts in the object frame (activeGraspContacts).
 std::vector<GraspContact> GraspRun::activeContacts(const SimTK::State& s, const std::vector<ContactReport>& rep,
                                                    std::vector<int>* which) const {
-  std::vector<GraspContact> out;
-  const SimTK::Transform X_WO = objectPoseInWorld(*plant, s, contacts->objects().front());
-  for (size_t i = 0; i < rep.size(); ++i) {
-    if (!rep[i].active) continue;
-    GraspContact g;
-    g.p_O = eig(~X_WO * rep[i].p_WContact);
-    g.n_O = -eig(~X_WO.R() * rep[i].n_W).normalized();
-    g.mu = point_mu[i];
-    out.push_back(g);
-    if (which) which->push_back(static_cast<int>(i));
-  }
-  return out;
+  return activeGraspContacts(*plant, s, contacts->objects().front(), rep, point_mu, which);
 }
 
 void GraspRun::sample(const SimTK::State& s, double* row) {
@@ -321,6 +318,13 @@ void GraspRun::sample(const SimTK::State& s, double* row) {
   std::vector<int> which;
   const std::vector<ContactReport> rep = contacts->report(s);
   const std::vector<GraspContact> gcs = activeContacts(s, rep, &which);
+  if (grip) {
+    for (double F : grip->normalForces(s)) row[c++] = F;
+    for (double tau : grip->torques(s)) row[c++] = tau;
+    const InternalForceSplit split = contactForceSplit(*this, s, rep);
+    row[c++] = split.f_internal_N.norm();
+    row[c++] = split.f_balancing_N.norm();
+  }
   // the quality of this sample's contacts, or the last one while they stay within tolerance
   const Wrench6Set W = graspEdgeWrenches(gcs, p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
   const bool recompute = !quality_cache.reusable(which, W, gc->quality_tolerance);
@@ -444,6 +448,30 @@ void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
                  {"min_facet_margin", numberOrNull(q.min_facet_margin)}, {"num_contacts", qj["contacts"].size()},
                  {"links_in_contact", links.size()}, {"breakaways", breakaways}, {"first_breakaway_s", numberOrNull(first)}};
   out.meta["contact_points"] = contacts->numPoints();
+  if (grip) {
+    // grip force: each finger's final normal force and the internal-force split of the contact forces
+    const std::vector<double> F = grip->normalForces(s), tau = grip->torques(s);
+    Eigen::MatrixXd G;
+    const InternalForceSplit split = contactForceSplit(*this, s, contacts->report(s), &G);
+    double worst = 0;
+    ordered_json fj = ordered_json::array();
+    for (size_t f = 0; f < F.size(); ++f) {
+      worst = std::max(worst, std::abs(F[f] - grip->setpoint(static_cast<int>(f))));
+      fj.push_back({{"motor", gc->grip_force->motors[f]}, {"fn_N", F[f]}, {"tau_Nm", tau[f]}});
+    }
+    out.metrics["grip_fn_max_error_N"] = worst;
+    out.metrics["internal_force_N"] = split.f_internal_N.norm();
+    out.metrics["balancing_force_N"] = split.f_balancing_N.norm();
+    out.metrics["contact_net_force_N"] = split.wrench.head<3>().norm();
+    ordered_json gj;
+    gj["setpoint_N"] = gc->grip_force->setpoint_N;
+    gj["fingers"] = fj;
+    gj["contact_wrench_W"] = {split.wrench[0], split.wrench[1], split.wrench[2], split.wrench[3], split.wrench[4], split.wrench[5]};
+    gj["internal_force_N"] = split.f_internal_N.norm();
+    gj["balancing_force_N"] = split.f_balancing_N.norm();
+    gj["internal_wrench_residual"] = (G * split.f_internal_N).norm();
+    out.files.emplace_back("grip_force.json", gj.dump(2) + "\n");
+  }
   out.verdict = graspVerdict(q, qj["contacts"], links);
   out.files.emplace_back("quality.json", qj.dump(2) + "\n");
   out.files.emplace_back("gws_force.json",
@@ -477,7 +505,7 @@ class GraspKind : public ExperimentKind {
   }
   std::vector<std::string> extraFiles() const override {
     return {"grasp.csv", "contacts.csv", "quality.json", "gws_force.json", "gws_torque.json", "gws_force_worst.json",
-            "gws_torque_worst.json"};
+            "gws_torque_worst.json", "grip_force.json"};
   }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
   std::string plotCommand(const std::string& dir) const override { return "gws_figures.py " + dir; }

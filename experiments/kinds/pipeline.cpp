@@ -2,15 +2,18 @@
 
 #include <cmath>
 #include <filesystem>
+#include <optional>
 
 #include "control/pinhole_camera.h"
 #include "control/pose_estimation.h"
 #include "control/simulated_annealing.h"
 #include "experiments/config_schema.h"
+#include "contact/contact_object.h"
 #include "experiments/experiment.h"
 #include "experiments/kinds/common.h"
 #include "experiments/object_config.h"
 #include "experiments/runner.h"
+#include "experiments/vision.h"
 
 using nlohmann::ordered_json;
 
@@ -22,14 +25,9 @@ constexpr double kMm = 1e-3;
 constexpr double kDeg = M_PI / 180;
 constexpr size_t kMinFeatures = 4;  // POSIT's minimum
 
-struct CameraConfig {
-  double fx_px = 2500, fy_px = 2500, cx_px = 320, cy_px = 240;  ///< 25 mm lens, 10 µm pixels
-  long width_px = 640, height_px = 480;
-  Vec3d position_m{2, 0, 0.5}, target_m{0, 0, 0}, up{0, 0, 1};   ///< about 2 m from the workcell
-};
-
 struct PipelineConfig : KindConfig {
   std::string plan_config;   ///< a kind plan config (object geometry, planner, plan.execute)
+  std::string arm_config;    ///< a kind arm config: the executed grasps picked up and servoed by the arm (optional)
   long seed = 1;
   double pixel_noise_px = 0.5;
   Vec3d object_position_m{0, 0, 0}, object_rpy_rad{0, 0, 0};  ///< the true object pose in World
@@ -37,59 +35,19 @@ struct PipelineConfig : KindConfig {
 };
 
 Section<PipelineConfig> pipelineSection() {
-  Section<CameraConfig> c;
-  c.num("fx_px", &CameraConfig::fx_px, 2500, Check::Positive)
-      .num("fy_px", &CameraConfig::fy_px, 2500, Check::Positive)
-      .num("cx_px", &CameraConfig::cx_px, 320)
-      .num("cy_px", &CameraConfig::cy_px, 240)
-      .integer("width_px", &CameraConfig::width_px, 640, 1)
-      .integer("height_px", &CameraConfig::height_px, 480, 1)
-      .vec3("position_mm", &CameraConfig::position_m, {2000, 0, 500}, kMm)
-      .vec3("target_mm", &CameraConfig::target_m, {0, 0, 0}, kMm)
-      .vec3("up", &CameraConfig::up, {0, 0, 1});
   Section<PipelineConfig> s;
   s.file("plan_config", &PipelineConfig::plan_config, true)
+      .file("arm_config", &PipelineConfig::arm_config, false)
       .integer("seed", &PipelineConfig::seed, 1, 0)
       .num("pixel_noise_px", &PipelineConfig::pixel_noise_px, 0.5, Check::NonNegative)
       .vec3("object_position_mm", &PipelineConfig::object_position_m, {0, 0, 0}, kMm)
       .vec3("object_rpy_deg", &PipelineConfig::object_rpy_rad, {0, 0, 0}, kDeg)
-      .sub("camera", &PipelineConfig::camera, c);
+      .sub("camera", &PipelineConfig::camera, cameraSection());
   return s;
-}
-
-// Model features of one solid in its own frame: box corners, cylinder rims (4 per rim).
-void shapeFeatures(const std::string& shape, const Vec3d& size_m, double radius_m, double length_m,
-                   const SimTK::Transform& X_OP, std::vector<SimTK::Vec3>& out) {
-  if (shape == "box") {
-    for (double x : {-0.5, 0.5})
-      for (double y : {-0.5, 0.5})
-        for (double z : {-0.5, 0.5}) out.push_back(X_OP * SimTK::Vec3(x * size_m[0], y * size_m[1], z * size_m[2]));
-  } else if (shape == "cylinder") {
-    for (double z : {-0.5, 0.5})
-      for (int k = 0; k < 4; ++k)
-        out.push_back(X_OP * SimTK::Vec3(radius_m * std::cos(k * M_PI / 2), radius_m * std::sin(k * M_PI / 2), z * length_m));
-  }
-}
-
-// The object's model feature points in O; throws ConfigError for a shape without features.
-std::vector<SimTK::Vec3> modelFeatures(const Config& plan, const Config& cfg) {
-  const ObjectConfig& o = plan.objects.at(0);
-  std::vector<SimTK::Vec3> p_O;
-  shapeFeatures(o.shape, o.size_m, o.radius_m, o.length_m, SimTK::Transform(), p_O);
-  for (const ObjectPartConfig& part : o.parts) {
-    shapeFeatures(part.shape, part.size_m, part.radius_m, part.length_m, poseOf(part.position_m, part.rpy_rad), p_O);
-    for (const auto& m : part.meshes) p_O.insert(p_O.end(), m->vertices_O.begin(), m->vertices_O.end());
-  }
-  if (o.mesh) p_O.insert(p_O.end(), o.mesh->vertices_O.begin(), o.mesh->vertices_O.end());
-  if (p_O.size() < kMinFeatures)
-    configFail(cfg, "pipeline.plan_config", plan.source + ": objects.0 (" + o.shape +
-                                                ") has no feature points to see (a box, cylinder, mesh or union is needed)");
-  return p_O;
 }
 
 struct PipelineRun : ExperimentRun {
   const PipelineConfig* pc = nullptr;
-  const Config* cfg = nullptr;
   std::unique_ptr<HandModel> plant;
   SimTK::State s0;
   PinholeCamera camera;
@@ -106,7 +64,6 @@ struct PipelineRun : ExperimentRun {
 
 std::unique_ptr<PipelineRun> buildRun(const Config& cfg) {
   auto run = std::make_unique<PipelineRun>();
-  run->cfg = &cfg;
   run->pc = &cfg.ownAs<PipelineConfig>();
   Config plan;
   try {
@@ -115,32 +72,14 @@ std::unique_ptr<PipelineRun> buildRun(const Config& cfg) {
     configFail(cfg, "pipeline.plan_config", std::string("cannot use it: ") + e.what());
   }
   if (plan.kind != "plan") configFail(cfg, "pipeline.plan_config", plan.source + " is kind '" + plan.kind + "', expected kind plan");
-  run->features_O = modelFeatures(plan, cfg);
+  run->features_O = objectFeatures(plan.objects.at(0), cfg, "pipeline.plan_config");
   run->plant = std::make_unique<HandModel>(*handDescription(plan), modelOptions(plan.hand));
   run->plant->finalize();
   run->s0 = run->plant->makeState();
   run->plant->system().realize(run->s0, SimTK::Stage::Velocity);
-  const CameraConfig& c = run->pc->camera;
-  run->camera = {c.fx_px, c.fy_px, c.cx_px, c.cy_px, static_cast<int>(c.width_px), static_cast<int>(c.height_px), {}};
-  try {
-    run->camera.X_WC = lookAt(toVec3(c.position_m), toVec3(c.target_m), toVec3(c.up));
-  } catch (const std::invalid_argument& e) {
-    configFail(cfg, "pipeline.camera", e.what());
-  }
+  run->camera = makeCamera(cfg, "pipeline.camera", run->pc->camera);
   run->X_WO = poseOf(run->pc->object_position_m, run->pc->object_rpy_rad);
   return run;
-}
-
-// A standard normal draw from two seeded uniforms (Box-Muller; portable, unlike std::normal_distribution).
-double gaussian(std::mt19937_64& rng) {
-  const double u1 = 1 - unitUniform(rng), u2 = unitUniform(rng);
-  return std::sqrt(-2 * std::log(u1)) * std::cos(2 * M_PI * u2);
-}
-
-ordered_json poseJson(const SimTK::Transform& X) {
-  const Vec3d rpy = rpyOf(X.R());
-  return {{"position_mm", {X.p()[0] / kMm, X.p()[1] / kMm, X.p()[2] / kMm}},
-          {"rpy_deg", {rpy[0] / kDeg, rpy[1] / kDeg, rpy[2] / kDeg}}};
 }
 
 // The nested plan run with the estimate's error: plan.execute.pose_error = X_OtrueOest.
@@ -154,6 +93,64 @@ RunOutcome runPlan(const PipelineRun& run, const SimTK::Transform& X_OtrueOest) 
   return runExperiment(parseConfig(tree, run.pc->plan_config), (std::filesystem::path(run.output_dir) / "plan").string());
 }
 
+void setPose(YAML::Node n, const SimTK::Transform& X) {
+  const Vec3d rpy = rpyOf(X.R());
+  n["position_mm"] = std::vector<double>{X.p()[0] / kMm, X.p()[1] / kMm, X.p()[2] / kMm};
+  n["rpy_deg"] = std::vector<double>{rpy[0] / kDeg, rpy[1] / kDeg, rpy[2] / kDeg};
+}
+
+// The arm's config for the plan's executed grasp in `rank_dir`: pipeline.arm_config with the true
+// object pose, the camera, the estimate X_WOest, the planned grasp X_OestH and its pre-grasp posture.
+// The grasp run placed the hand at X_WH and the true mug at X_WOexec, so
+// X_OestH = X_OestW X_WOtrue X_OexecW X_WH (the plan's X_OH, backed off as executed).
+YAML::Node armTree(const PipelineRun& run, const SimTK::Transform& X_WOest, const std::string& rank_dir) {
+  const std::string rank_cfg = rank_dir + "/config.yaml";
+  const Config ec = loadConfig(rank_cfg);
+  const SimTK::Transform X_OestH = ~X_WOest * run.X_WO * ~toContactObjectSpec(ec.objects.at(0)).X_WO * modelOptions(ec.hand).X_WRoot;
+  YAML::Node tree = readConfigYaml(run.pc->arm_config);
+  setPose(tree["objects"][0], run.X_WO);
+  setPose(tree["arm"]["grasp"], X_OestH);
+  setPose(tree["arm"]["object_estimate"], X_WOest);
+  const CameraConfig& c = run.pc->camera;
+  YAML::Node cam = tree["arm"]["camera"];
+  for (const auto& [key, v] : {std::pair{"fx_px", c.fx_px}, {"fy_px", c.fy_px}, {"cx_px", c.cx_px}, {"cy_px", c.cy_px}})
+    cam[key] = v;
+  cam["width_px"] = c.width_px;
+  cam["height_px"] = c.height_px;
+  for (const auto& [key, v] : {std::pair{"position_mm", c.position_m}, {"target_mm", c.target_m}})
+    cam[key] = std::vector<double>{v[0] / kMm, v[1] / kMm, v[2] / kMm};
+  cam["up"] = std::vector<double>{c.up[0], c.up[1], c.up[2]};
+  for (const auto& kv : readConfigYaml(rank_cfg)["initial"]["q_deg"]) tree["initial"]["q_deg"][kv.first.Scalar()] = kv.second;
+  return tree;
+}
+
+// Steps 4-5: the executed grasps in rank order are picked up and servoed by the arm (kind arm, into
+// arm/rank_N) until one is held; a grasp out of the arm's reach or through the table is refused, a
+// dropped one hands over to the next (the monitor's verdict). Returns the held run, else the last run.
+std::optional<RunOutcome> runArm(const PipelineRun& run, const SimTK::Transform& X_WOest, ordered_json& tried, long& arm_rank) {
+  namespace fs = std::filesystem;
+  const long executed = readConfigYaml(run.pc->plan_config)["plan"]["execute"]["grasps"].as<long>(0);
+  std::optional<RunOutcome> last;
+  for (long rank = 1; rank <= executed; ++rank) {
+    const std::string name = "rank_" + std::to_string(rank);
+    const fs::path rank_dir = fs::path(run.output_dir) / "plan/execute" / name;
+    if (!fs::exists(rank_dir / "config.yaml")) {
+      tried.push_back({{"rank", rank}, {"status", "not executed"}, {"verdict", "the plan did not execute this grasp"}});
+      continue;
+    }
+    try {
+      const Config cfg = parseConfig(armTree(run, X_WOest, rank_dir.string()), run.pc->arm_config);
+      last = runExperiment(cfg, (fs::path(run.output_dir) / "arm" / name).string());
+      arm_rank = rank;
+      tried.push_back({{"rank", rank}, {"folder", "arm/" + name}, {"status", last->status}, {"verdict", last->verdict}});
+      if (last->ok && last->metric("dropped") == 0) return last;
+    } catch (const ConfigError& e) {
+      tried.push_back({{"rank", rank}, {"status", "refused"}, {"verdict", e.what()}});
+    }
+  }
+  return last;
+}
+
 void PipelineRun::finish(const SimTK::State*, RunResults& out) {
   // see: project the features at the true pose, add pixel noise, keep the visible ones
   std::mt19937_64 rng(static_cast<std::uint64_t>(pc->seed));
@@ -163,7 +160,7 @@ void PipelineRun::finish(const SimTK::State*, RunResults& out) {
   std::vector<Eigen::Vector2d> seen_xy;
   for (size_t i = 0; i < features_O.size(); ++i) {
     const ImagePoint ip = projectPoint(camera, X_WO * features_O[i]);
-    const Eigen::Vector2d noisy = ip.uv_px + pc->pixel_noise_px * Eigen::Vector2d(gaussian(rng), gaussian(rng));
+    const Eigen::Vector2d noisy = ip.uv_px + pc->pixel_noise_px * Eigen::Vector2d(standardNormal(rng), standardNormal(rng));
     const SimTK::Vec3& p = features_O[i];
     rows.rowText({std::to_string(i), formatDouble(p[0]), formatDouble(p[1]), formatDouble(p[2]), ip.visible ? "1" : "0",
                   formatDouble(ip.uv_px[0]), formatDouble(ip.uv_px[1]), formatDouble(noisy[0]), formatDouble(noisy[1])});
@@ -196,14 +193,27 @@ void PipelineRun::finish(const SimTK::State*, RunResults& out) {
   pj["estimated_X_WO"] = poseJson(X_WOest);
   pj["error_X_OtrueOest"] = poseJson(X_OtrueOest);
   pj["camera_X_WC"] = poseJson(camera.X_WC);
+  pj["camera"] = cameraJson(camera);
   pj["posit_iterations"] = coarse.iterations;
   pj["refinement_iterations"] = fine.iterations;
   pj["plan_status"] = plan.status;
   pj["plan_verdict"] = plan.verdict;
+  std::string arm_verdict;
+  if (!pc->arm_config.empty()) {
+    ordered_json tried = ordered_json::array();
+    long arm_rank = 0;
+    const std::optional<RunOutcome> arm = runArm(*this, X_WOest, tried, arm_rank);
+    pj["arm"] = tried;
+    arm_verdict = arm ? "; arm (" + std::to_string(arm_rank) + "): " + arm->verdict
+                      : "; arm: no executed grasp is within the arm's reach and above the table";
+    out.metrics["arm_rank"] = arm ? ordered_json(arm_rank) : ordered_json(nullptr);
+    for (const char* m : {"dropped", "max_slip_mm", "goals_reached", "final_goal_error_mm", "epsilon_closed", "final_epsilon"})
+      out.metrics[std::string("arm_") + m] = numberOrNull(arm ? arm->metric(m) : NAN);
+  }
   out.files.emplace_back("pose_estimate.json", pj.dump(2) + "\n");
   out.verdict = "pose error " + formatDouble(std::round(err_mm * 1e3) / 1e3) + " mm, " +
                 formatDouble(std::round(err_deg * 1e3) / 1e3) + " deg from " + std::to_string(seen_O.size()) +
-                " features; plan: " + plan.verdict;
+                " features; plan: " + plan.verdict + arm_verdict;
 }
 
 class PipelineKind : public ExperimentKind {
@@ -219,7 +229,7 @@ class PipelineKind : public ExperimentKind {
   }
   std::vector<std::string> extraFiles() const override { return {"features.csv", "pose_estimate.json"}; }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string&) const override { return ""; }
+  std::string plotCommand(const std::string& dir) const override { return "vision_figures.py " + dir; }
 };
 
 }  // namespace

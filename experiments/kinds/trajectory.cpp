@@ -4,6 +4,7 @@
 
 #include "control/computed_torque.h"
 #include "control/finger_ik.h"
+#include "control/force_sensor.h"
 #include "control/impedance_control.h"
 #include "control/task_space_control.h"
 #include "experiments/experiment.h"
@@ -77,6 +78,11 @@ struct TrajectoryRun : ExperimentRun {
   std::unique_ptr<HandModel> plant;
   std::unique_ptr<ContactModel> contacts;
   HandController* controller = nullptr;   // owned by the plant's force subsystem
+  const CartesianImpedance* impedance = nullptr;  // kind impedance: the same controller
+  bool sensor_columns = false;            // impedance with a non-ideal sensor: sensed-force columns
+  TipForceSensor true_force;              // ... and the contact model's force to compare
+  double sensor_error_max_N = 0;          // max |F_sensed - F_contact| over the samples
+  double Ke_estimate_N_per_m = NAN;       // force tracking: K̂e at the last sample
   std::vector<std::string> actuated, tips, pair_names;
   std::string cartesian_tip;              // Cartesian controllers: the controlled fingertip link
   SimTK::Vector q0, qf;                   // actuated initial / final target
@@ -122,9 +128,50 @@ TipForceSensor contactForceSensor(const TrajectoryRun& run, const std::string& l
   };
 }
 
+// The sensor of controller.force_sensor: the contact model's force on the link, or
+// J⁻ᵀ τ_ext from the contacts' joint torques (ContactModel::handGeneralizedForces),
+// with seeded noise held over each period (the lag is the controller's state).
+TipForceSensor impedanceSensor(const Config& cfg, const TrajectoryRun& run, const StationTask& task) {
+  const ForceSensorConfig& fs = cfg.controller.force_sensor;
+  TipForceSensor sensor = contactForceSensor(run, task.link);
+  if (fs.source == "joint_torque") {
+    const ContactModel* contacts = run.contacts.get();
+    const HandModel* plant = run.plant.get();
+    JointTorqueSensor tau_ext = [contacts, plant](const SimTK::State& s) {
+      return contacts ? contacts->handGeneralizedForces(s) : SimTK::Vector(plant->matter().getNumMobilities(), 0.0);
+    };
+    sensor = makeJointTorqueTipForceSensor(*run.plant, task, std::move(tau_ext));
+  }
+  return withSensorNoise(std::move(sensor), fs.noise_N, fs.period_s, static_cast<std::uint64_t>(fs.seed));
+}
+
+ForceTrackingOptions forceTracking(const ControllerConfig& k) {
+  ForceTrackingOptions t;
+  if (k.force_tracking == "known_stiffness") t.mode = ForceTracking::KnownStiffness;
+  if (k.force_tracking == "adaptive") t.mode = ForceTracking::Adaptive;
+  t.environment_position_m = k.environment_position_m.value_or(NAN);
+  t.environment_stiffness_N_per_m = k.environment_stiffness_N_per_m.value_or(NAN);
+  t.adaptation_rate_per_s = k.adaptation_rate_per_s;
+  t.adaptation_deadband_m = k.adaptation_deadband_m;
+  return t;
+}
+
 HandController* addImpedance(const Config& cfg, TrajectoryRun& run, const StationTask& task,
                              std::shared_ptr<const CartesianReference> path, const ControllerOptions& copt) {
   const ControllerConfig& k = cfg.controller;
+  if (k.force_tracking == "integral") {
+    // the integral scheme: a force axis (stiffness 0) along a desired force
+    const SimTK::Vec3 Fd = toVec3(k.tip_force_W_N);
+    bool force_axis = false;
+    for (size_t i = 0; i < task.axes_W.size(); ++i) {
+      const size_t j = k.stiffness_N_per_m.size() == 1 ? 0 : i;
+      force_axis = force_axis || (j < k.stiffness_N_per_m.size() && k.stiffness_N_per_m[j] == 0 &&
+                                  SimTK::dot(task.axes_W[i], Fd) != 0);
+    }
+    if (!force_axis)
+      configFail(cfg, "controller.force_tracking",
+                 "'integral' needs a force axis: stiffness_N_per_m 0 on a task axis along tip_force_W_N != 0");
+  }
   ImpedanceGains g;
   g.stiffness_N_per_m = k.stiffness_N_per_m;
   g.damping_Ns_per_m = k.damping_N_s_per_m;
@@ -132,8 +179,15 @@ HandController* addImpedance(const Config& cfg, TrajectoryRun& run, const Statio
   g.force_gain = k.force_gain;
   g.F_Tip_W_desired = toVec3(k.tip_force_W_N);
   g.null_damping_Nms = k.null_space_damping_Nms;
+  g.sensor_lag_s = k.force_sensor.lag_s;
   run.force_target_N = toVec3(k.tip_force_W_N).norm();
-  return &addCartesianImpedance(*run.plant, task, std::move(path), g, contactForceSensor(run, task.link), copt);
+  auto& law = addCartesianImpedance(*run.plant, task, std::move(path), g, impedanceSensor(cfg, run, task), copt,
+                                    forceTracking(k));
+  run.impedance = &law;
+  const ForceSensorConfig& fs = k.force_sensor;
+  run.sensor_columns = fs.source != "contact" || fs.noise_N > 0 || fs.lag_s > 0;
+  if (run.sensor_columns) run.true_force = contactForceSensor(run, task.link);
+  return &law;
 }
 
 HandController* addCartesianController(const Config& cfg, TrajectoryRun& run, const JointGains& gains,
@@ -297,6 +351,9 @@ std::vector<std::string> TrajectoryRun::columns() const {
     for (const char* ax : {"x", "y", "z"}) h.push_back(fingerOf(t) + "_tip_" + ax + "_m");
   if (!cartesian_tip.empty())
     for (const char* ax : {"x", "y", "z"}) h.push_back(fingerOf(cartesian_tip) + "_tipdes_" + ax + "_m");
+  if (impedance && sensor_columns)
+    for (const char* ax : {"x", "y", "z"}) h.push_back(fingerOf(cartesian_tip) + "_sensed_f" + ax + "_N");
+  if (impedance && impedance->forceAxis() >= 0) h.push_back(fingerOf(cartesian_tip) + "_Ke_estimate_N_per_m");
   for (const auto& n : pair_names) {
     h.push_back(n + "_depth_m");
     h.push_back(n + "_fn_N");
@@ -334,6 +391,15 @@ void TrajectoryRun::sample(const SimTK::State& s, double* row) {
   }
   if (!cartesian_tip.empty())
     for (int i = 0; i < 3; ++i) row[c++] = p_des[i];
+  if (impedance && sensor_columns) {
+    const SimTK::Vec3 F_s = impedance->sensedForce(s);
+    for (int i = 0; i < 3; ++i) row[c++] = F_s[i];
+    sensor_error_max_N = std::max(sensor_error_max_N, (F_s - true_force(s)).norm());
+  }
+  if (impedance && impedance->forceAxis() >= 0) {
+    Ke_estimate_N_per_m = impedance->stiffnessEstimate(s);
+    row[c++] = Ke_estimate_N_per_m;
+  }
   if (contacts) {
     for (const ContactReport& r : contacts->report(s)) {
       row[c++] = r.penetration_m;
@@ -362,6 +428,9 @@ void addForceMetrics(const TrajectoryRun& run, const RunMetrics& m, double end_s
   out.metrics["fn_overshoot_pct"] = num(100 * std::max(0.0, m.peak_fn_N - fd) / fd);
   out.metrics["t_first_contact_s"] = num(run.t_first_contact_s);
   out.metrics["fn_settling_1pct_s"] = num(run.fn_last_outside_s < end_s ? run.fn_last_outside_s : NAN);
+  if (run.sensor_columns) out.metrics["sensed_force_error_max_N"] = run.sensor_error_max_N;
+  if (run.impedance && run.impedance->forceAxis() >= 0)
+    out.metrics["stiffness_estimate_final_N_per_m"] = num(run.Ke_estimate_N_per_m);
 }
 
 void TrajectoryRun::finish(const SimTK::State* final_state, RunResults& out) {
