@@ -8,17 +8,6 @@ namespace handsim {
 
 namespace {
 
-// J_a = P J S (k x na) from Simbody's station Jacobian J (3 x nu).
-void taskJacobian(const SimTK::Matrix& J, const ActuationMap& map, const Eigen::MatrixXd& P, Eigen::MatrixXd& Ja) {
-  Eigen::Matrix<double, 3, Eigen::Dynamic> JS = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, map.na());
-  for (int u = 0; u < map.nu(); ++u) {
-    const int a = map.act_of_u[u];
-    if (a < 0) continue;
-    for (int r = 0; r < 3; ++r) JS(r, a) += J(r, u) * map.mult_of_u[u];
-  }
-  Ja.noalias() = P * JS;
-}
-
 // One value per task axis from `given` (1 entry: all k axes; k entries: one per axis).
 std::vector<double> perAxis(const std::vector<double>& given, int k, const std::string& what, const std::string& name,
                             bool positive) {
@@ -106,17 +95,7 @@ double CartesianImpedance::guardSpeed(int axis) const {
 void CartesianImpedance::realizeTopology(SimTK::State& state) const {
   HandController::realizeTopology(state);
   const int na = numActuated(), k = static_cast<int>(P_.rows());
-  Scratch sc(InverseDynamicsWorkspace(controllerModel().dynamicsModel(), controllerModel().actuation()));
-  sc.b_a.resize(na);
-  sc.Ja.resize(k, na);
-  sc.Ma.resize(na, na);
-  sc.b.resize(na);
-  sc.qdot.resize(na);
-  sc.w.resize(k);
-  sc.Fk.resize(k);
-  sc.acc.resize(k);
-  sc.Fcmd.resize(k);
-  sc.tau.resize(na);
+  Scratch sc(InverseDynamicsWorkspace(controllerModel().dynamicsModel(), controllerModel().actuation()), na, k);
   scratch_index_ = allocateRunData(state, sc);
   if (gains_.sensor_lag_s > 0) z_lag_ = plant().forces().allocateZ(state, SimTK::Vector(3, 0.0));
   if (tracking_.mode == ForceTracking::Adaptive)
@@ -204,24 +183,11 @@ void CartesianImpedance::computeCommand(const SimTK::State& plant_state, Control
   // The sensor reads the plant (the real contact), the model the controller's belief.
   Eigen::Vector3d a_r;
   taskWrench(s, plant_state, out, sc, a_r);
-  m.matter().calcStationJacobian(s, mobod_, p_B_, sc.J);
-  taskJacobian(sc.J, cm.actuation(), P_, sc.Ja);
-  sc.ws.reducedMassMatrix(s, sc.M_a);
-  sc.ws.biasTorque(s, sc.b_a);
-  for (int i = 0; i < na; ++i) {
-    sc.b[i] = sc.b_a[i];
-    sc.qdot[i] = out.qdot[i];
-    for (int j = 0; j < na; ++j) sc.Ma(i, j) = sc.M_a(i, j);
-  }
-  // Λ = (J M⁻¹ Jᵀ)⁻¹, J̄ = M⁻¹ Jᵀ Λ, N = I - Jᵀ J̄ᵀ
-  const Eigen::LLT<Eigen::MatrixXd> Mllt(sc.Ma);
-  sc.MinvJt = Mllt.solve(sc.Ja.transpose());
-  sc.Lambda = (sc.Ja * sc.MinvJt).inverse();
-  sc.Jbar.noalias() = sc.MinvJt * sc.Lambda;
-  sc.Nt.setIdentity(na, na);
-  sc.Nt.noalias() -= sc.Ja.transpose() * sc.Jbar.transpose();
+  // J_a, J̇u, M_a, b_a, Λ, J̄, N (control/operational_space.h)
+  OperationalSpace& os = sc.os;
+  computeOperationalSpace(m, cm.actuation(), s, mobod_, p_B_, P_, out.qdot, os);
   // a_ff,i = P_i p̈_r on position axes (0 on force axes) - P_i J̇u
-  const Eigen::Vector3d Jdotu = eig(m.matter().calcBiasForStationJacobian(s, mobod_, p_B_));
+  const Eigen::Vector3d& Jdotu = os.Jdotu;
   for (int i = 0; i < k; ++i) sc.acc[i] = (K_[i] > 0 ? P_.row(i).dot(a_r) : 0.0) - P_.row(i).dot(Jdotu);
   if (!shaped_) {
     // F_cmd = w + Λ a_ff + J̄ᵀ b_a (J_aᵀ J̄ᵀ b_a + N b_a = b_a: the full bias is compensated)
@@ -231,11 +197,10 @@ void CartesianImpedance::computeCommand(const SimTK::State& plant_state, Control
     for (int i = 0; i < k; ++i) sc.acc[i] += (sc.w[i] - sc.Fk[i]) / M_[i];
     sc.Fcmd = sc.Fk;
   }
-  sc.Fcmd.noalias() += sc.Lambda * sc.acc;
-  sc.Fcmd.noalias() += sc.Jbar.transpose() * sc.b;
+  sc.Fcmd.noalias() += os.Lambda * sc.acc;
+  sc.Fcmd.noalias() += os.Jbar.transpose() * os.b;
   // τ = J_aᵀ F_cmd + N (b_a - c q̇)
-  sc.tau.noalias() = sc.Ja.transpose() * sc.Fcmd;
-  sc.tau.noalias() += sc.Nt * (sc.b - gains_.null_damping_Nms * sc.qdot);
+  operationalTorque(os, sc.Fcmd, gains_.null_damping_Nms, sc.tau);
   ensureSize(out.tau_cmd, na);
   for (int a = 0; a < na; ++a) out.tau_cmd[a] = sc.tau[a];
 }

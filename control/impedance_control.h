@@ -50,6 +50,7 @@
 
 #include "control/computed_torque.h"
 #include "control/hand_controller.h"
+#include "control/operational_space.h"
 #include "control/reference_trajectory.h"
 #include "control/task_space_control.h"
 #include "model/hand_model.h"
@@ -123,12 +124,10 @@ class CartesianImpedance : public HandController {
 
   /// Per-run buffers of the law (a cache entry of each plant State).
   struct Scratch {
-    explicit Scratch(const InverseDynamicsWorkspace& workspace) : ws(workspace) {}
-    InverseDynamicsWorkspace ws;
-    SimTK::Matrix J, M_a;
-    SimTK::Vector b_a;
-    Eigen::MatrixXd Ja, Ma, MinvJt, Lambda, Jbar, Nt;
-    Eigen::VectorXd b, qdot, w, Fk, acc, Fcmd, tau;
+    Scratch(const InverseDynamicsWorkspace& workspace, int na, int k)
+        : os(workspace, na, k), w(k), Fk(k), acc(k), Fcmd(k), tau(na) {}
+    OperationalSpace os;
+    Eigen::VectorXd w, Fk, acc, Fcmd, tau;
     SimTK::Vec3 F_raw_W{0};   // the sensor's reading at the last evaluation (N, World)
     double delta_m = 0;       // force axis: penetration δ at the last evaluation
   };

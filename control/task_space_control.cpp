@@ -7,18 +7,6 @@ namespace handsim {
 
 namespace {
 
-// J_a = P J S (k x na) from Simbody's station Jacobian J (3 x nu).
-void reducedTaskJacobian(const SimTK::Matrix& J, const ActuationMap& map, const Eigen::MatrixXd& P,
-                         Eigen::MatrixXd& Ja) {
-  Eigen::Matrix<double, 3, Eigen::Dynamic> JS = Eigen::Matrix<double, 3, Eigen::Dynamic>::Zero(3, map.na());
-  for (int u = 0; u < map.nu(); ++u) {
-    const int a = map.act_of_u[u];
-    if (a < 0) continue;
-    for (int r = 0; r < 3; ++r) JS(r, a) += J(r, u) * map.mult_of_u[u];
-  }
-  Ja.noalias() = P * JS;
-}
-
 Eigen::MatrixXd axesMatrix(const StationTask& t) {
   const int k = static_cast<int>(t.axes_W.size());
   if (k < 1 || k > 3)
@@ -137,19 +125,7 @@ TaskSpaceComputedTorque::TaskSpaceComputedTorque(const HandModel& plant, const S
 void TaskSpaceComputedTorque::realizeTopology(SimTK::State& state) const {
   HandController::realizeTopology(state);
   const int na = numActuated(), k = static_cast<int>(P_.rows());
-  Scratch sc(InverseDynamicsWorkspace(controllerModel().dynamicsModel(), controllerModel().actuation()));
-  sc.b_a.resize(na);
-  sc.Ja.resize(k, na);
-  sc.Ma.resize(na, na);
-  sc.MinvJt.resize(na, k);
-  sc.Lambda.resize(k, k);
-  sc.Jbar.resize(na, k);
-  sc.Nt.resize(na, na);
-  sc.b.resize(na);
-  sc.qdot.resize(na);
-  sc.F.resize(k);
-  sc.tau.resize(na);
-  sc.xstar.resize(k);
+  Scratch sc(InverseDynamicsWorkspace(controllerModel().dynamicsModel(), controllerModel().actuation()), na, k);
   scratch_index_ = allocateRunData(state, sc);
 }
 
@@ -167,23 +143,10 @@ void TaskSpaceComputedTorque::computeCommand(const SimTK::State& plant_state, Co
   SimTK::Vec3 v_des, a_des, v_W;
   reference_->evaluate(s.getTime(), out.p_des_W[0], v_des, a_des);
   stationKinematics(m.matter(), s, mobod_, p_B_, out.p_W[0], v_W);
-  // J (3 x nu), J̇u, M_a = Sᵀ M S, b_a = Sᵀ (C + G)
-  m.matter().calcStationJacobian(s, mobod_, p_B_, sc.J);
-  const SimTK::Vec3 Jdotu = m.matter().calcBiasForStationJacobian(s, mobod_, p_B_);
-  reducedTaskJacobian(sc.J, cm.actuation(), P_, sc.Ja);
-  sc.ws.reducedMassMatrix(s, sc.M_a);
-  sc.ws.biasTorque(s, sc.b_a);
-  for (int i = 0; i < na; ++i) {
-    sc.b[i] = sc.b_a[i];
-    sc.qdot[i] = out.qdot[i];
-    for (int j = 0; j < na; ++j) sc.Ma(i, j) = sc.M_a(i, j);
-  }
-  // Λ = (J M⁻¹ Jᵀ)⁻¹, J̄ = M⁻¹ Jᵀ Λ
-  const Eigen::LLT<Eigen::MatrixXd> Mllt(sc.Ma);
-  sc.MinvJt = Mllt.solve(sc.Ja.transpose());
-  sc.Lambda = (sc.Ja * sc.MinvJt).inverse();
-  sc.Jbar.noalias() = sc.MinvJt * sc.Lambda;
-  const Eigen::Vector3d Jdotu_e(Jdotu[0], Jdotu[1], Jdotu[2]);
+  // J_a, J̇u, M_a, b_a, Λ, J̄, N (control/operational_space.h)
+  OperationalSpace& os = sc.os;
+  computeOperationalSpace(m, cm.actuation(), s, mobod_, p_B_, P_, out.qdot, os);
+  const Eigen::Vector3d& Jdotu_e = os.Jdotu;
   if (uniform_) {
     // x* = P (ẍd + Kd (ṗd - ṗ) + Kp (pd - p) - J̇u), scalar Kp, Kd (World expression)
     const SimTK::Vec3 acc_star = a_des + kd_[0] * (v_des - v_W) + kp_[0] * (out.p_des_W[0] - out.p_W[0]);
@@ -196,14 +159,10 @@ void TaskSpaceComputedTorque::computeCommand(const SimTK::State& plant_state, Co
     for (int i = 0; i < P_.rows(); ++i)
       sc.xstar[i] = P_.row(i).dot(a_e - Jdotu_e) + kd_[i] * P_.row(i).dot(ed) + kp_[i] * P_.row(i).dot(e);
   }
-  // F = Λ (x* - P J̇u) + J̄ᵀ b_a  (= Λ x* + μ + p)
-  sc.F.noalias() = sc.Lambda * sc.xstar;
-  sc.F.noalias() += sc.Jbar.transpose() * sc.b;
-  // τ = Jᵀ F + (I - Jᵀ J̄ᵀ)(b_a - c q̇)
-  sc.Nt.setIdentity();
-  sc.Nt.noalias() -= sc.Ja.transpose() * sc.Jbar.transpose();
-  sc.tau.noalias() = sc.Ja.transpose() * sc.F;
-  sc.tau.noalias() += sc.Nt * (sc.b - gains_.null_damping_Nms * sc.qdot);
+  // F = Λ (x* - P J̇u) + J̄ᵀ b_a  (= Λ x* + μ + p); τ = Jᵀ F + N (b_a - c q̇)
+  sc.F.noalias() = os.Lambda * sc.xstar;
+  sc.F.noalias() += os.Jbar.transpose() * os.b;
+  operationalTorque(os, sc.F, gains_.null_damping_Nms, sc.tau);
   ensureSize(out.tau_cmd, na);
   for (int a = 0; a < na; ++a) out.tau_cmd[a] = sc.tau[a];
 }

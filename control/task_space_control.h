@@ -38,6 +38,7 @@
 
 #include "control/computed_torque.h"
 #include "control/hand_controller.h"
+#include "control/operational_space.h"
 #include "control/reference_trajectory.h"
 #include "model/hand_model.h"
 
@@ -81,12 +82,9 @@ class TaskSpaceComputedTorque : public HandController {
 
   /// Per-run buffers of the law (a cache entry of each plant State).
   struct Scratch {
-    explicit Scratch(const InverseDynamicsWorkspace& workspace) : ws(workspace) {}
-    InverseDynamicsWorkspace ws;
-    SimTK::Matrix J, M_a;
-    SimTK::Vector b_a;
-    Eigen::MatrixXd Ja, Ma, MinvJt, Lambda, Jbar, Nt;
-    Eigen::VectorXd b, qdot, F, tau, xstar;
+    Scratch(const InverseDynamicsWorkspace& workspace, int na, int k) : os(workspace, na, k), F(k), tau(na), xstar(k) {}
+    OperationalSpace os;
+    Eigen::VectorXd F, tau, xstar;
   };
 
  protected:
