@@ -62,7 +62,7 @@ double rmsReprojection(const std::vector<SimTK::Vec3>& p_O, const std::vector<Ei
 
 PoseEstimate posit(const std::vector<SimTK::Vec3>& p_O, const std::vector<Eigen::Vector2d>& xy, int max_iterations,
                    double tol) {
-  checkSizes(p_O, xy, 4, "posit");
+  checkSizes(p_O, xy, kPositMinPoints, "posit");
   const int n = static_cast<int>(p_O.size());
   // the model vectors M_i = p_O[i] - p_O[0] (rows) and their pseudo-inverse B
   Eigen::MatrixXd A(n - 1, 3);

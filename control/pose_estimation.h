@@ -12,6 +12,9 @@
 
 namespace handsim {
 
+/// POSIT's minimum number of point correspondences; fewer is a lost track.
+constexpr int kPositMinPoints = 4;
+
 struct PoseEstimate {
   SimTK::Transform X_CO;
   int iterations = 0;             ///< POSIT iterations, or LM iterations for refinePose

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "control/pose_estimation.h"
 #include "control/simulated_annealing.h"
 #include "experiments/kinds/common.h"
 #include "experiments/object_config.h"
@@ -12,7 +13,6 @@ namespace {
 
 constexpr double kMm = 1e-3;
 constexpr double kDeg = M_PI / 180;
-constexpr size_t kMinFeatures = 4;  // POSIT's minimum
 
 // Model features of one solid in its own frame: box corners, cylinder rims (4 per rim).
 void shapeFeatures(const std::string& shape, const Vec3d& size_m, double radius_m, double length_m,
@@ -62,7 +62,7 @@ std::vector<SimTK::Vec3> objectFeatures(const ObjectConfig& o, const Config& cfg
     for (const auto& m : part.meshes) p_O.insert(p_O.end(), m->vertices_O.begin(), m->vertices_O.end());
   }
   if (o.mesh) p_O.insert(p_O.end(), o.mesh->vertices_O.begin(), o.mesh->vertices_O.end());
-  if (p_O.size() < kMinFeatures)
+  if (p_O.size() < static_cast<size_t>(kPositMinPoints))
     configFail(cfg, key, "the object '" + o.name + "' (" + o.shape +
                              ") has no feature points to see (a box, cylinder, mesh or union is needed)");
   return p_O;

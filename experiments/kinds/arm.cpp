@@ -26,7 +26,6 @@ namespace {
 
 constexpr double kMm = 1e-3;
 constexpr double kDeg = M_PI / 180;
-constexpr int kMinFeatures = 4;  // POSIT's minimum: fewer is a lost track
 constexpr double kTableSlack_m = 1e-3;  // a hand box may reach this far below the table top
 
 struct PoseConfig {
@@ -140,17 +139,20 @@ Section<ArmConfig> armSection() {
   return a;
 }
 
-// The table: F = -w(t) (K (p - p0) + B v), M = -w(t) (Kr θ + Br ω) on the object at O,
-// w = 1 until t_release, then linearly to 0 over release_s.
+// The table's weight w(t): 1 until t_release, then linearly to 0 over release_s.
+double tableWeight(const TableConfig& c, double t_release_s, double t) {
+  return std::clamp(1 - (t - t_release_s) / c.release_s, 0.0, 1.0);
+}
+
+// The table: F = -w(t) (K (p - p0) + B v), M = -w(t) (Kr θ + Br ω) on the object at O.
 class TableSupport : public SimTK::Force::Custom::Implementation {
  public:
   TableSupport(const HandModel& model, SimTK::MobilizedBodyIndex body, const SimTK::Transform& X_WO0, const TableConfig& c,
                double t_release_s)
       : model_(model), body_(body), X_WO0_(X_WO0), c_(c), t_release_s_(t_release_s) {}
-  double weight(double t) const { return std::clamp(1 - (t - t_release_s_) / c_.release_s, 0.0, 1.0); }
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>& bodyForces, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector&) const override {
-    const double w = weight(s.getTime());
+    const double w = tableWeight(c_, t_release_s_, s.getTime());
     if (w == 0) return;
     const SimTK::MobilizedBody& b = model_.matter().getMobilizedBody(body_);
     const SimTK::Transform& X_WO = b.getBodyTransform(s);
@@ -238,6 +240,18 @@ bool ArmRun::occluded(const SimTK::State& s, const SimTK::Vec3& p_W) const {
   return false;
 }
 
+// The tracked pose as the servo's memory: R row by row, then p (12 numbers), and back.
+std::vector<double> transformToMemory(const SimTK::Transform& X) {
+  const SimTK::Mat33 R = X.R().asMat33();
+  return {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2), X.p()[0], X.p()[1], X.p()[2]};
+}
+SimTK::Transform transformFromMemory(const std::vector<double>& m) {
+  SimTK::Transform X;
+  X.updR().setRotationFromMat33TrustMe(SimTK::Mat33(m[0], m[1], m[2], m[3], m[4], m[5], m[6], m[7], m[8]));
+  X.updP() = SimTK::Vec3(m[9], m[10], m[11]);
+  return X;
+}
+
 // One camera frame: measure, track, servo (the header's step 5).
 ServoCommand ArmRun::servo(const SimTK::State& s, const ServoCommand& last, long frame) const {
   const ServoConfig& sc = ac->servo;
@@ -251,8 +265,9 @@ ServoCommand ArmRun::servo(const SimTK::State& s, const ServoCommand& last, long
   double err2_px = 0;
   for (const SimTK::Vec3& p : features_O) {
     const double nu = standardNormal(rng), nv = standardNormal(rng);  // drawn for every feature: same draws per frame
-    const ImagePoint ip = projectPoint(camera, X_WO * p), ig = projectPoint(camera, X_WG * p);
-    if (!ip.visible || !ig.visible || occluded(s, X_WO * p)) continue;
+    const SimTK::Vec3 p_W = X_WO * p;
+    const ImagePoint ip = projectPoint(camera, p_W), ig = projectPoint(camera, X_WG * p);
+    if (!ip.visible || !ig.visible || occluded(s, p_W)) continue;
     const Eigen::Vector2d uv = ip.uv_px + sc.pixel_noise_px * Eigen::Vector2d(nu, nv);
     p_O.push_back(p);
     xy.push_back(normalisedFromPixel(camera, uv));
@@ -261,24 +276,15 @@ ServoCommand ArmRun::servo(const SimTK::State& s, const ServoCommand& last, long
     err2_px += (uv - ig.uv_px).squaredNorm();
   }
   c.visible = static_cast<int>(p_O.size());
-  if (c.visible < kMinFeatures) {
+  if (c.visible < kPositMinPoints) {
     c.lost = true;
     return c;
   }
   c.error_px = std::sqrt(err2_px / c.visible);
   // track: from the last frame's pose (POSIT when there is none), refined on this frame
-  SimTK::Transform X_CO0;
-  if (last.memory.size() == 12) {
-    X_CO0.updR().setRotationFromMat33TrustMe(SimTK::Mat33(last.memory[0], last.memory[1], last.memory[2], last.memory[3],
-                                                          last.memory[4], last.memory[5], last.memory[6], last.memory[7],
-                                                          last.memory[8]));
-    X_CO0.updP() = SimTK::Vec3(last.memory[9], last.memory[10], last.memory[11]);
-  } else {
-    X_CO0 = posit(p_O, xy).X_CO;
-  }
+  const SimTK::Transform X_CO0 = last.memory.size() == 12 ? transformFromMemory(last.memory) : posit(p_O, xy).X_CO;
   const SimTK::Transform X_CO = refinePose(p_O, xy, X_CO0).X_CO;
-  const SimTK::Mat33 R = X_CO.R().asMat33();
-  c.memory = {R(0, 0), R(0, 1), R(0, 2), R(1, 0), R(1, 1), R(1, 2), R(2, 0), R(2, 1), R(2, 2), X_CO.p()[0], X_CO.p()[1], X_CO.p()[2]};
+  c.memory = transformToMemory(X_CO);
   std::vector<double> depth;
   for (const SimTK::Vec3& p : p_O) depth.push_back(std::max((X_CO * p)[2], 1e-3));
   // V_C = -λ L⁺ (s - s*) is the camera's twist for a still object: the object's twist about C's origin is -V_C
@@ -554,7 +560,7 @@ void ArmRun::sample(const SimTK::State& s, double* row) {
   for (double v : {static_cast<double>(st.goal), st.error_px, static_cast<double>(st.visible), X_GO.p().norm(),
                    std::abs(X_GO.R().convertRotationToAngleAxis()[0]), slip_m, slip_rad, static_cast<double>(n_contacts),
                    static_cast<double>(st.lost_frames),
-                   std::clamp(1 - (t - t_closed) / ac->table.release_s, 0.0, 1.0)})
+                   tableWeight(ac->table, t_closed, t)})
     row[c++] = v;
   if (grip) {
     // each finger's normal force and added torque; the split of the contact forces on the object

@@ -23,7 +23,6 @@ namespace {
 
 constexpr double kMm = 1e-3;
 constexpr double kDeg = M_PI / 180;
-constexpr size_t kMinFeatures = 4;  // POSIT's minimum
 
 struct PipelineConfig : KindConfig {
   std::string plan_config;   ///< a kind plan config (object geometry, planner, plan.execute)
@@ -53,6 +52,7 @@ struct PipelineRun : ExperimentRun {
   PinholeCamera camera;
   SimTK::Transform X_WO;                 // the true object pose
   std::vector<SimTK::Vec3> features_O;
+  Config plan;                           // pipeline.plan_config, read once
 
   const HandModel& model() const override { return *plant; }
   SimTK::State& state() override { return s0; }
@@ -65,7 +65,7 @@ struct PipelineRun : ExperimentRun {
 std::unique_ptr<PipelineRun> buildRun(const Config& cfg) {
   auto run = std::make_unique<PipelineRun>();
   run->pc = &cfg.ownAs<PipelineConfig>();
-  Config plan;
+  Config& plan = run->plan;
   try {
     plan = loadConfig(run->pc->plan_config);
   } catch (const ConfigError& e) {
@@ -84,7 +84,7 @@ std::unique_ptr<PipelineRun> buildRun(const Config& cfg) {
 
 // The nested plan run with the estimate's error: plan.execute.pose_error = X_OtrueOest.
 RunOutcome runPlan(const PipelineRun& run, const SimTK::Transform& X_OtrueOest) {
-  YAML::Node tree = readConfigYaml(run.pc->plan_config);
+  YAML::Node tree = YAML::Clone(run.plan.input);
   const Vec3d rpy = rpyOf(X_OtrueOest.R());
   for (int i = 0; i < 3; ++i) {
     tree["plan"]["execute"]["pose_error_position_mm"][i] = X_OtrueOest.p()[i] / kMm;
@@ -120,7 +120,7 @@ YAML::Node armTree(const PipelineRun& run, const SimTK::Transform& X_WOest, cons
   for (const auto& [key, v] : {std::pair{"position_mm", c.position_m}, {"target_mm", c.target_m}})
     cam[key] = std::vector<double>{v[0] / kMm, v[1] / kMm, v[2] / kMm};
   cam["up"] = std::vector<double>{c.up[0], c.up[1], c.up[2]};
-  for (const auto& kv : readConfigYaml(rank_cfg)["initial"]["q_deg"]) tree["initial"]["q_deg"][kv.first.Scalar()] = kv.second;
+  for (const auto& kv : ec.input["initial"]["q_deg"]) tree["initial"]["q_deg"][kv.first.Scalar()] = kv.second;
   return tree;
 }
 
@@ -129,7 +129,7 @@ YAML::Node armTree(const PipelineRun& run, const SimTK::Transform& X_WOest, cons
 // dropped one hands over to the next (the monitor's verdict). Returns the held run, else the last run.
 std::optional<RunOutcome> runArm(const PipelineRun& run, const SimTK::Transform& X_WOest, ordered_json& tried, long& arm_rank) {
   namespace fs = std::filesystem;
-  const long executed = readConfigYaml(run.pc->plan_config)["plan"]["execute"]["grasps"].as<long>(0);
+  const long executed = run.plan.input["plan"]["execute"]["grasps"].as<long>(0);
   std::optional<RunOutcome> last;
   for (long rank = 1; rank <= executed; ++rank) {
     const std::string name = "rank_" + std::to_string(rank);
@@ -170,9 +170,10 @@ void PipelineRun::finish(const SimTK::State*, RunResults& out) {
   }
   out.files.emplace_back("features.csv", rows.text());
   out.metrics = {{"visible_features", seen_O.size()}};
-  if (seen_O.size() < kMinFeatures) {
+  if (seen_O.size() < static_cast<size_t>(kPositMinPoints)) {
     out.verdict = "lost track: " + std::to_string(seen_O.size()) + " of " + std::to_string(features_O.size()) +
-                  " features in the image (POSIT needs 4); check pipeline.camera and the object pose";
+                  " features in the image (POSIT needs " + std::to_string(kPositMinPoints) +
+                  "); check pipeline.camera and the object pose";
     return;
   }
   // estimate: POSIT, then Levenberg-Marquardt on the reprojection error
@@ -182,12 +183,14 @@ void PipelineRun::finish(const SimTK::State*, RunResults& out) {
   const double err_mm = X_OtrueOest.p().norm() / kMm;
   const double err_deg = std::abs(X_OtrueOest.R().convertRotationToAngleAxis()[0]) / kDeg;
   // plan in the object frame, execute relative to the estimate
-  const RunOutcome plan = runPlan(*this, X_OtrueOest);
+  const RunOutcome planned = runPlan(*this, X_OtrueOest);
   out.metrics["reprojection_rms_px"] = fine.rms_reprojection * camera.fx_px;
   out.metrics["pose_error_mm"] = err_mm;
   out.metrics["pose_error_deg"] = err_deg;
-  for (const char* m : {"best_epsilon", "executed_grasps", "held_grasps", "best_executed_epsilon"})
-    out.metrics[std::string(m) == "best_epsilon" ? "planned_epsilon" : m] = numberOrNull(plan.metric(m));
+  // the plan's metrics, as (plan's name, pipeline's name)
+  for (const auto& [from, to] : {std::pair{"best_epsilon", "planned_epsilon"}, {"executed_grasps", "executed_grasps"},
+                                 {"held_grasps", "held_grasps"}, {"best_executed_epsilon", "best_executed_epsilon"}})
+    out.metrics[to] = numberOrNull(planned.metric(from));
   ordered_json pj;
   pj["true_X_WO"] = poseJson(X_WO);
   pj["estimated_X_WO"] = poseJson(X_WOest);
@@ -196,8 +199,8 @@ void PipelineRun::finish(const SimTK::State*, RunResults& out) {
   pj["camera"] = cameraJson(camera);
   pj["posit_iterations"] = coarse.iterations;
   pj["refinement_iterations"] = fine.iterations;
-  pj["plan_status"] = plan.status;
-  pj["plan_verdict"] = plan.verdict;
+  pj["plan_status"] = planned.status;
+  pj["plan_verdict"] = planned.verdict;
   std::string arm_verdict;
   if (!pc->arm_config.empty()) {
     ordered_json tried = ordered_json::array();
@@ -213,7 +216,7 @@ void PipelineRun::finish(const SimTK::State*, RunResults& out) {
   out.files.emplace_back("pose_estimate.json", pj.dump(2) + "\n");
   out.verdict = "pose error " + formatDouble(std::round(err_mm * 1e3) / 1e3) + " mm, " +
                 formatDouble(std::round(err_deg * 1e3) / 1e3) + " deg from " + std::to_string(seen_O.size()) +
-                " features; plan: " + plan.verdict + arm_verdict;
+                " features; plan: " + planned.verdict + arm_verdict;
 }
 
 class PipelineKind : public ExperimentKind {
