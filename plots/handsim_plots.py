@@ -101,17 +101,48 @@ def read_csv_columns(path):
     return header, {name: values[:, j] for j, name in enumerate(header)}
 
 
-def read_json(path, required=True):
-    """Parsed JSON, or None when absent and not required. Raises InputError naming the path."""
+def read_json(path, required=True, keys=()):
+    """Parsed JSON, or None when absent and not required. Raises InputError naming the
+    path for invalid JSON or a missing one of `keys` (top-level)."""
     if not os.path.isfile(path):
         if required:
             raise InputError(f"{path}: file not found")
         return None
     try:
         with open(path, encoding="utf-8") as f:
-            return json.load(f)
+            j = json.load(f)
     except json.JSONDecodeError as e:
         raise InputError(f"{path}: invalid JSON: {e}") from None
+    missing = [k for k in keys if k not in j]
+    if missing:
+        raise InputError(f"{path}: missing key(s) {', '.join(missing)}")
+    return j
+
+
+def read_csv_rows(path, needed=(), allow_empty=True):
+    """A CSV's rows as dicts of strings (mixed text and number columns, e.g. grasps.csv).
+    Raises InputError naming the path for a missing file, no rows (unless allow_empty)
+    or a missing one of the `needed` columns."""
+    if not os.path.isfile(path):
+        raise InputError(f"{path}: file not found")
+    with open(path, newline="", encoding="utf-8") as f:
+        reader = csv.DictReader(f)
+        rows = list(reader)
+        header = reader.fieldnames or []
+    if not rows and not allow_empty:
+        raise InputError(f"{path}: no rows")
+    missing = [c for c in needed if c not in header]
+    if missing and (rows or header):
+        raise InputError(f"{path}: missing column(s) {', '.join(missing)}")
+    return rows
+
+
+def cell(row, key, path):
+    """row[key] of read_csv_rows as a float; InputError naming the path and column otherwise."""
+    try:
+        return float(row[key])
+    except (TypeError, ValueError):
+        raise InputError(f"{path}: column {key}: not a number: {row[key]!r}") from None
 
 
 class Run:

@@ -16,7 +16,6 @@ Exit code 2 with a message naming the file for missing or malformed input.
 """
 
 import argparse
-import csv
 import math
 import os
 import sys
@@ -26,33 +25,11 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import handsim_plots as hp  # noqa: E402
+
 DPI = 150
 META = {"Software": None}
-
-
-def fail(msg):
-    print(f"plan_figures.py: {msg}", file=sys.stderr)
-    sys.exit(2)
-
-
-def read_csv(path, needed):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    if rows:
-        missing = [c for c in needed if c not in rows[0]]
-        if missing:
-            fail(f"{path}: missing column(s) {', '.join(missing)}")
-    return rows
-
-
-def num(row, key, path):
-    try:
-        return float(row[key])
-    except (TypeError, ValueError):
-        fail(f"{path}: column {key}: not a number: {row[key]!r}")
 
 
 def energy_figure(rows, path_csv, out):
@@ -61,9 +38,9 @@ def energy_figure(rows, path_csv, out):
     restarts = sorted({int(r["restart"]) for r in rows})
     for k in restarts:
         mine = [r for r in rows if int(r["restart"]) == k]
-        steps = [num(r, "step", path_csv) for r in mine]
+        steps = [hp.cell(r, "step", path_csv) for r in mine]
         # +inf (illegal) energies are not drawn
-        energy = [num(r, "energy", path_csv) for r in mine]
+        energy = [hp.cell(r, "energy", path_csv) for r in mine]
         shown = [e if math.isfinite(e) else float("nan") for e in energy]
         best, lowest = [], float("inf")
         for e in energy:
@@ -72,7 +49,7 @@ def energy_figure(rows, path_csv, out):
         line, = ax.plot(steps, shown, lw=0.6, alpha=0.6, label=f"restart {k}: energy")
         ax.plot(steps, best, lw=1.6, color=line.get_color(), label=f"restart {k}: lowest so far")
         if k == restarts[0]:
-            ax_t.semilogy(steps, [num(r, "temperature", path_csv) for r in mine], "k:", lw=1, label="temperature")
+            ax_t.semilogy(steps, [hp.cell(r, "temperature", path_csv) for r in mine], "k:", lw=1, label="temperature")
     ax.set_xlabel("annealing step")
     ax.set_ylabel("energy (potential quality: -epsilon)")
     ax_t.set_ylabel("temperature T(k)")
@@ -89,7 +66,7 @@ def energy_figure(rows, path_csv, out):
 def grasps_figure(rows, path_csv, out):
     fig, (ax, ax_v) = plt.subplots(2, 1, figsize=(7, 5.5), sharex=True)
     ranks = [int(r["rank"]) for r in rows]
-    planned = [num(r, "epsilon", path_csv) for r in rows]
+    planned = [hp.cell(r, "epsilon", path_csv) for r in rows]
     ax.bar([k - 0.2 for k in ranks], planned, 0.4, color="tab:blue", label="planned (kinematic closing)")
     for k, r in zip(ranks, rows):
         if r["executed_status"] == "not_executed":
@@ -97,7 +74,7 @@ def grasps_figure(rows, path_csv, out):
         if r["executed_status"] not in ("ok", "failed"):  # the dynamics refused the pre-grasp
             ax.text(k + 0.2, 0, "not run", rotation=90, ha="center", va="bottom", fontsize=7)
             continue
-        e = num(r, "executed_epsilon", path_csv)
+        e = hp.cell(r, "executed_epsilon", path_csv)
         e = e if math.isfinite(e) else 0.0
         held = r["held"] == "1"
         ax.bar(k + 0.2, e, 0.4, color="tab:green" if held else "white", edgecolor="tab:green",
@@ -108,7 +85,7 @@ def grasps_figure(rows, path_csv, out):
     ax.set_ylabel("epsilon")
     ax.grid(alpha=0.3, axis="y")
     ax.set_title("ranked planned grasps: quality planned and in the dynamics")
-    ax_v.bar(ranks, [num(r, "volume", path_csv) for r in rows], 0.6, color="tab:orange")
+    ax_v.bar(ranks, [hp.cell(r, "volume", path_csv) for r in rows], 0.6, color="tab:orange")
     ax_v.set_ylabel("GWS volume")
     ax_v.set_xlabel("rank")
     ax_v.set_xticks(ranks)
@@ -118,24 +95,24 @@ def grasps_figure(rows, path_csv, out):
     plt.close(fig)
 
 
-def main():
+def main(argv):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("plan_dir")
     ap.add_argument("--out", default=None, help="output folder (default: PLAN_DIR)")
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     if not os.path.isdir(a.plan_dir):
-        fail(f"{a.plan_dir}: not a folder")
+        raise hp.InputError(f"{a.plan_dir}: not a folder")
     out = a.out or a.plan_dir
     os.makedirs(out, exist_ok=True)
     trace_csv = os.path.join(a.plan_dir, "plan.csv")
     grasps_csv = os.path.join(a.plan_dir, "grasps.csv")
-    trace = read_csv(trace_csv, ["restart", "step", "temperature", "energy"])
-    grasps = read_csv(grasps_csv, ["rank", "epsilon", "volume", "executed_status", "executed_epsilon", "held"])
+    trace = hp.read_csv_rows(trace_csv, ["restart", "step", "temperature", "energy"])
+    grasps = hp.read_csv_rows(grasps_csv, ["rank", "epsilon", "volume", "executed_status", "executed_epsilon", "held"])
     if not trace:
-        fail(f"{trace_csv}: no steps")
+        raise hp.InputError(f"{trace_csv}: no steps")
     energy_figure(trace, trace_csv, out)
     grasps_figure(grasps, grasps_csv, out)
 
 
 if __name__ == "__main__":
-    main()
+    hp.run_main(main)

@@ -23,8 +23,6 @@ Exit code 2 with a message naming the file for missing or malformed input.
 """
 
 import argparse
-import csv
-import json
 import math
 import os
 import sys
@@ -34,49 +32,12 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import handsim_plots as hp  # noqa: E402
+
 DPI = 150
 META = {"Software": None}
 PHASES = ["move", "approach", "close", "lift", "servo"]
-
-
-def fail(msg):
-    print(f"vision_figures.py: {msg}", file=sys.stderr)
-    sys.exit(2)
-
-
-def read_csv(path, needed):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    if not rows:
-        fail(f"{path}: no rows")
-    missing = [c for c in needed if c not in rows[0]]
-    if missing:
-        fail(f"{path}: missing column(s) {', '.join(missing)}")
-    return rows
-
-
-def read_json(path, needed):
-    try:
-        with open(path) as f:
-            j = json.load(f)
-    except OSError as e:
-        fail(f"{path}: {e.strerror}")
-    except json.JSONDecodeError as e:
-        fail(f"{path}: not JSON: {e}")
-    missing = [k for k in needed if k not in j]
-    if missing:
-        fail(f"{path}: missing key(s) {', '.join(missing)}")
-    return j
-
-
-def num(row, key, path):
-    try:
-        return float(row[key])
-    except (TypeError, ValueError):
-        fail(f"{path}: column {key}: not a number: {row[key]!r}")
 
 
 def rot_rpy(r, p, y):
@@ -159,17 +120,18 @@ def save(fig, out, name):
 
 def pipeline_view(run, out):
     feats_path = os.path.join(run, "features.csv")
-    rows = read_csv(feats_path, ["px_O_m", "py_O_m", "pz_O_m", "u_true_px", "v_true_px", "u_measured_px", "v_measured_px"])
-    pe = read_json(os.path.join(run, "pose_estimate.json"), ["camera", "true_X_WO", "estimated_X_WO"])
+    rows = hp.read_csv_rows(feats_path, ["px_O_m", "py_O_m", "pz_O_m", "u_true_px", "v_true_px", "u_measured_px",
+                                         "v_measured_px"], allow_empty=False)
+    pe = hp.read_json(os.path.join(run, "pose_estimate.json"), keys=["camera", "true_X_WO", "estimated_X_WO"])
     cam = pe["camera"]
-    features = [[num(r, k, feats_path) for k in ("px_O_m", "py_O_m", "pz_O_m")] for r in rows]
+    features = [[hp.cell(r, k, feats_path) for k in ("px_O_m", "py_O_m", "pz_O_m")] for r in rows]
     err = pe.get("error_X_OtrueOest", {}).get("position_mm", [0, 0, 0])
     fig, ax = image_axes(cam, f"camera view: pose error {math.sqrt(sum(e * e for e in err)):.2f} mm")
     outline(ax, cam, *pose(pe["true_X_WO"]), features, color="0.5", lw=2, label="model at the true pose")
     outline(ax, cam, *pose(pe["estimated_X_WO"]), features, color="C3", lw=1, ls="--", label="model at the estimated pose")
-    ax.plot([num(r, "u_true_px", feats_path) for r in rows], [num(r, "v_true_px", feats_path) for r in rows], "o",
+    ax.plot([hp.cell(r, "u_true_px", feats_path) for r in rows], [hp.cell(r, "v_true_px", feats_path) for r in rows], "o",
             mfc="none", color="0.3", label="true projection")
-    ax.plot([num(r, "u_measured_px", feats_path) for r in rows], [num(r, "v_measured_px", feats_path) for r in rows], "x",
+    ax.plot([hp.cell(r, "u_measured_px", feats_path) for r in rows], [hp.cell(r, "v_measured_px", feats_path) for r in rows], "x",
             color="C0", label="measured (with noise)")
     ax.legend(fontsize=8, loc="upper right")
     save(fig, out, "camera_view.png")
@@ -177,11 +139,11 @@ def pipeline_view(run, out):
 
 def arm_figures(run, out):
     tpath = os.path.join(run, "trajectory.csv")
-    rows = read_csv(tpath, ["time_s", "phase", "goal", "image_error_px", "goal_error_m", "slip_m", "object_x_m",
-                            "object_roll_rad", "visible_features"])
-    mon = read_json(os.path.join(run, "monitor.json"), ["camera", "features_O_m", "goals_X_WO", "times_s"])
+    rows = hp.read_csv_rows(tpath, ["time_s", "phase", "goal", "image_error_px", "goal_error_m", "slip_m", "object_x_m",
+                                    "object_roll_rad", "visible_features"], allow_empty=False)
+    mon = hp.read_json(os.path.join(run, "monitor.json"), keys=["camera", "features_O_m", "goals_X_WO", "times_s"])
     cam, features = mon["camera"], mon["features_O_m"]
-    t = [num(r, "time_s", tpath) for r in rows]
+    t = [hp.cell(r, "time_s", tpath) for r in rows]
     # camera view: the object at the servo's start, at each goal switch, at the end; the goals
     fig, ax = image_axes(cam, "arm: the held object in the camera (solid) and its goals (dashed)")
     for k, g in enumerate(mon["goals_X_WO"]):
@@ -190,8 +152,8 @@ def arm_figures(run, out):
     marks += [i for i in range(1, len(rows)) if rows[i]["goal"] != rows[i - 1]["goal"]] + [len(rows) - 1]
     for n, i in enumerate(marks):
         r = rows[i]
-        R = rot_rpy(*(num(r, f"object_{a}_rad", tpath) for a in ("roll", "pitch", "yaw")))
-        p = [num(r, f"object_{a}_m", tpath) for a in "xyz"]
+        R = rot_rpy(*(hp.cell(r, f"object_{a}_rad", tpath) for a in ("roll", "pitch", "yaw")))
+        p = [hp.cell(r, f"object_{a}_m", tpath) for a in "xyz"]
         outline(ax, cam, R, p, features, color="k", lw=2.2 - 0.4 * min(n, 3), alpha=0.4 + 0.6 * n / max(1, len(marks) - 1),
                 label=f"t = {t[i]:.2f} s")
     ax.legend(fontsize=8, loc="lower left")
@@ -199,10 +161,10 @@ def arm_figures(run, out):
     # servo error and slip vs time, phases shaded
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5.6), sharex=True)
     a1b = a1.twinx()
-    img = [num(r, "image_error_px", tpath) for r in rows]
+    img = [hp.cell(r, "image_error_px", tpath) for r in rows]
     a1.semilogy(t, [e if math.isfinite(e) and e > 0 else float("nan") for e in img], color="C0", label="image error (px)")
-    a1b.plot(t, [1e3 * num(r, "goal_error_m", tpath) for r in rows], color="C3", lw=1, label="object to goal (mm)")
-    a2.plot(t, [1e3 * num(r, "slip_m", tpath) for r in rows], color="C2", label="slip in the hand (mm)")
+    a1b.plot(t, [1e3 * hp.cell(r, "goal_error_m", tpath) for r in rows], color="C3", lw=1, label="object to goal (mm)")
+    a2.plot(t, [1e3 * hp.cell(r, "slip_m", tpath) for r in rows], color="C2", label="slip in the hand (mm)")
     starts = sorted({t[i] for i in range(len(rows)) if i == 0 or rows[i]["phase"] != rows[i - 1]["phase"]})
     for k, s0 in enumerate(starts):
         s1 = starts[k + 1] if k + 1 < len(starts) else t[-1]
@@ -225,15 +187,15 @@ def arm_figures(run, out):
 
 def sweep_figure(sweep, out):
     path = os.path.join(sweep, "summary.csv")
-    rows = read_csv(path, ["pose_error_mm", "pose_error_deg"])
+    rows = hp.read_csv_rows(path, ["pose_error_mm", "pose_error_deg"], allow_empty=False)
     key = next((k for k in rows[0] if k.endswith("pixel_noise_px")), None)
     if key is None:
-        fail(f"{path}: no pixel_noise_px parameter column")
+        raise hp.InputError(f"{path}: no pixel_noise_px parameter column")
     fig, (a1, a2) = plt.subplots(1, 2, figsize=(9, 3.8))
-    x = [num(r, key, path) for r in rows]
+    x = [hp.cell(r, key, path) for r in rows]
     held = ["arm_dropped" in r and r["arm_dropped"] not in ("", "nan", "null") and float(r["arm_dropped"]) == 0 for r in rows]
     for a, m, unit in ((a1, "pose_error_mm", "mm"), (a2, "pose_error_deg", "deg")):
-        y = [num(r, m, path) for r in rows]
+        y = [hp.cell(r, m, path) for r in rows]
         a.plot([xi for xi, h in zip(x, held) if h], [yi for yi, h in zip(y, held) if h], "o", color="C2", label="arm held it")
         a.plot([xi for xi, h in zip(x, held) if not h], [yi for yi, h in zip(y, held) if not h], "x", color="C3",
                label="not held (dropped, refused or no arm)")
@@ -246,25 +208,25 @@ def sweep_figure(sweep, out):
     save(fig, out, "pose_error.png")
 
 
-def main():
+def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("dir")
     ap.add_argument("--out", default=None)
-    a = ap.parse_args()
+    a = ap.parse_args(argv)
     if not os.path.isdir(a.dir):
-        fail(f"{a.dir}: not a folder")
+        raise hp.InputError(f"{a.dir}: not a folder")
     out = a.out or a.dir
     kinds = [k for k, f in (("sweep", "summary.csv"), ("pipeline", "pose_estimate.json"), ("arm", "monitor.json"))
              if os.path.exists(os.path.join(a.dir, f))]
     if not kinds:
-        fail(f"{a.dir}: neither a pipeline or arm run (pose_estimate.json, monitor.json) nor a sweep (summary.csv)")
+        raise hp.InputError(f"{a.dir}: neither a pipeline or arm run (pose_estimate.json, monitor.json) nor a sweep (summary.csv)")
     os.makedirs(out, exist_ok=True)
     if "sweep" in kinds:
         sweep_figure(a.dir, out)
     if "pipeline" in kinds:
         pipeline_view(a.dir, out)
         # the arm's last run (the one that held the object, if any), when the pipeline ran the arm
-        pe = read_json(os.path.join(a.dir, "pose_estimate.json"), [])
+        pe = hp.read_json(os.path.join(a.dir, "pose_estimate.json"))
         ran = [x["folder"] for x in pe.get("arm", []) if x.get("folder")]
         if ran:
             arm_figures(os.path.join(a.dir, ran[-1]), out)
@@ -273,4 +235,4 @@ def main():
 
 
 if __name__ == "__main__":
-    main()
+    hp.run_main(main)
