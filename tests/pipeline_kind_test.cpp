@@ -169,4 +169,10 @@ TEST(PipelineKind, ShippedArmConfigRunsTheWholeLoop) {
                 kPoseTol_mm);
     EXPECT_NEAR(ac["objects"][0]["position_mm"][i].as<double>(), pe["true_X_WO"]["position_mm"][i].get<double>(), kPoseTol_mm);
   }
+  // meta.json names the nested runs: the plan, then each arm run tried, each a run folder
+  const json nested = readJson(dir + "/meta.json")["nested_runs"];
+  ASSERT_GE(nested.size(), 2u);
+  EXPECT_EQ(nested.front(), "plan");
+  EXPECT_EQ(nested.back(), folder);
+  for (const auto& f : nested) EXPECT_TRUE(std::filesystem::exists(dir + "/" + f.get<std::string>() + "/meta.json")) << f;
 }

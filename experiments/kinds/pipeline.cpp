@@ -202,11 +202,15 @@ void PipelineRun::finish(const SimTK::State*, RunResults& out) {
   pj["plan_status"] = planned.status;
   pj["plan_verdict"] = planned.verdict;
   std::string arm_verdict;
+  // the nested runs' folders (each with its own meta.json), for a reader of this one
+  out.meta["nested_runs"] = ordered_json::array({"plan"});
   if (!pc->arm_config.empty()) {
     ordered_json tried = ordered_json::array();
     long arm_rank = 0;
     const std::optional<RunOutcome> arm = runArm(*this, X_WOest, tried, arm_rank);
     pj["arm"] = tried;
+    for (const auto& t : tried)
+      if (t.contains("folder")) out.meta["nested_runs"].push_back(t["folder"]);
     arm_verdict = arm ? "; arm (" + std::to_string(arm_rank) + "): " + arm->verdict
                       : "; arm: no executed grasp is within the arm's reach and above the table";
     out.metrics["arm_rank"] = arm ? ordered_json(arm_rank) : ordered_json(nullptr);
