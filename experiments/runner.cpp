@@ -316,7 +316,13 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   }
   RunResults res;
   run->output_dir = dir.string();
-  run->finish(last, res);
+  try {
+    run->finish(last, res);
+  } catch (const Interrupted& e) {
+    // a stop signal in the kind's own work (a search, a nested run): the trajectory stays, meta.json says why
+    writeAbortMeta(dir, cfg, options, "interrupted", e.what(), traj, csv.rows(), sim.t_end_s);
+    throw;
+  }
   if (cfg.integrator.check_accuracy && out.ok) res.meta["accuracy_check"] = accuracyCheck(cfg, q_samples, out);
   out.metrics = res.metrics;
   out.verdict = res.verdict;

@@ -16,6 +16,10 @@ static_assert(std::atomic<int>::is_always_lock_free, "the stop flag must be lock
 
 extern "C" void onStopSignal(int sig) { g_stop_signal.store(sig, std::memory_order_relaxed); }
 
+// Test only: a signal that arrives at the (n+1)-th poll of stopSignal().
+std::atomic<int> g_pending_signal{0};
+std::atomic<long> g_polls_left{0};
+
 }  // namespace
 
 Interrupted::Interrupted(int sig, const std::string& what) : std::runtime_error(what), signal(sig) {}
@@ -31,9 +35,17 @@ void installStopSignalHandlers() {
       throw std::runtime_error(std::string("sigaction failed (") + std::strerror(errno) + ")");
 }
 
-int stopSignal() { return g_stop_signal.load(std::memory_order_relaxed); }
+int stopSignal() {
+  if (g_pending_signal.load(std::memory_order_relaxed) && g_polls_left.fetch_sub(1) <= 0)
+    g_stop_signal.store(g_pending_signal.exchange(0), std::memory_order_relaxed);
+  return g_stop_signal.load(std::memory_order_relaxed);
+}
 
-void setStopSignalForTest(int sig) { g_stop_signal.store(sig, std::memory_order_relaxed); }
+void setStopSignalForTest(int sig, long after_polls) {
+  g_pending_signal.store(after_polls > 0 ? sig : 0);
+  g_polls_left.store(after_polls);
+  g_stop_signal.store(after_polls > 0 ? 0 : sig, std::memory_order_relaxed);
+}
 
 std::string signalName(int sig) {
   if (sig == SIGINT) return "SIGINT";

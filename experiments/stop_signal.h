@@ -21,8 +21,9 @@ void installStopSignalHandlers();
 /// The signal received (SIGINT, SIGTERM), 0 if none.
 int stopSignal();
 
-/// Test only: as if `sig` had been received (0 clears).
-void setStopSignalForTest(int sig);
+/// Test only: as if `sig` had been received (0 clears), or, with after_polls > 0, as if
+/// it came right after that many calls of stopSignal() had returned 0.
+void setStopSignalForTest(int sig, long after_polls = 0);
 
 /// "SIGINT", "SIGTERM" or "signal N".
 std::string signalName(int sig);

@@ -249,6 +249,38 @@ TEST_F(FaultInjection, AStopSignalAbandonsTheRunAsInterrupted) {
   EXPECT_EQ(meta["samples"], 0);
 }
 
+TEST_F(FaultInjection, AStopSignalDuringThePlannersSearchEndsItAsInterrupted) {
+  // regression: the annealing ran all its restarts before a signal was seen
+  const std::string dir = test::freshDir("ip");
+  setStopSignalForTest(SIGINT, 1);  // after the run's one sample: in the search
+  try {
+    runExperiment(loadConfig(test::shippedConfig("barrett_plan_mug.yaml")), dir + "/out");
+    FAIL() << "no Interrupted";
+  } catch (const Interrupted& e) {
+    EXPECT_EQ(e.signal, SIGINT);
+    EXPECT_EQ(std::string(e.what()), "interrupted by SIGINT in the planner's annealing (restart 0)");
+  }
+  const json meta = readJson(dir + "/out/meta.json");
+  EXPECT_EQ(meta["status"], "interrupted");
+  EXPECT_EQ(meta["reason"], "interrupted by SIGINT in the planner's annealing (restart 0)");
+  EXPECT_EQ(meta["trajectory"], "trajectory.csv");  // the one sample was written whole
+  for (const char* f : {"grasps.csv", "plan.csv", "grasps.partial.csv", "execute"}) EXPECT_FALSE(fs::exists(dir + "/out/" + f)) << f;
+  EXPECT_TRUE(tempFiles(dir + "/out").empty());
+}
+
+TEST_F(FaultInjection, AStopSignalInANestedRunMarksTheOuterRunInterrupted) {
+  // the pipeline's nested plan run is interrupted at its first sample: both meta.json say so
+  const std::string dir = test::freshDir("in");
+  setStopSignalForTest(SIGTERM, 1);  // after the pipeline's one sample
+  EXPECT_THROW(runExperiment(loadConfig(test::shippedConfig("vision_mug.yaml")), dir + "/out"), Interrupted);
+  const json outer = readJson(dir + "/out/meta.json"), nested = readJson(dir + "/out/plan/meta.json");
+  EXPECT_EQ(outer["status"], "interrupted");
+  EXPECT_EQ(nested["status"], "interrupted");
+  EXPECT_EQ(outer["reason"], "interrupted by SIGTERM at t = 0 s");
+  EXPECT_FALSE(fs::exists(dir + "/out/pose_estimate.json"));
+  EXPECT_TRUE(tempFiles(dir + "/out").empty());
+}
+
 TEST_F(FaultInjection, AStopSignalInASweepLeavesNoTempDirAndNoRunListed) {
   const std::string dir = test::freshDir("is");
   SweepOptions so;

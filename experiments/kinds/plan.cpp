@@ -15,6 +15,7 @@
 #include "experiments/kinds/common.h"
 #include "experiments/object_config.h"
 #include "experiments/runner.h"
+#include "experiments/stop_signal.h"
 
 using nlohmann::ordered_json;
 
@@ -523,7 +524,12 @@ std::vector<AnnealedState> annealRestarts(PlanRun& run, CsvTable& trace) {
   std::vector<AnnealedState> pool;
   for (long r = 0; r < pc.restarts; ++r) {
     ao.seed = static_cast<std::uint64_t>(pc.seed + r);
-    const AnnealResult res = anneal(run.space, [&run](const std::vector<double>& x) { return run.energyOf(x); }, x0, ao);
+    // a stop signal ends the search at the next evaluation, not after the last restart
+    auto energy = [&run, r](const std::vector<double>& x) {
+      if (stopSignal()) throwIfStopRequested("in the planner's annealing (restart " + std::to_string(r) + ")");
+      return run.energyOf(x);
+    };
+    const AnnealResult res = anneal(run.space, energy, x0, ao);
     for (const AnnealStep& st : res.trace)
       trace.rowText({std::to_string(r), std::to_string(st.step), formatDouble(st.temperature),
                      formatDouble(st.candidate_energy), formatDouble(st.energy), st.accepted ? "1" : "0"});
