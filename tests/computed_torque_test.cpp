@@ -10,6 +10,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/control_test_util.h"
+#include "tests/planar_finger_inertia.h"
 
 #include <cmath>
 #include <cstdio>
@@ -162,13 +163,7 @@ TEST(ComputedTorque, MassMismatchErrorStaysWithinDerivedBound) {
   SimTK::State s = model.makeState();
   setActuatedQ(model, s, q_start);
   // Plant parameters from planar_finger.urdf (uniform rods).
-  PlanarFingerInertia p;
-  p.l1_m = 0.05;
-  p.m1_kg = 0.062139;
-  p.m2_kg = 0.041377;
-  p.lc1_m = p.lc2_m = 0.025;
-  p.I1_kgm2 = 1.2945625e-05;
-  p.I2_kgm2 = 8.6202083e-06;
+  const PlanarFingerInertia p = handsim::testing::planarFingerInertia();
   constexpr double kSlack_rad = 1e-8;  // integration error allowance (accuracy 1e-10)
   double sup_w[2] = {0, 0}, worst_ratio = 0, nominal_dev = 0;
   simulate(model, s, 2.0, [&](const SimTK::State& st) {

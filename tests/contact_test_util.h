@@ -11,6 +11,7 @@
 #include "model/planar_dynamics.h"
 #include "model/planar_kinematics.h"
 #include "model/urdf_loader.h"
+#include "tests/planar_finger_inertia.h"
 
 namespace handsim::testing {
 
@@ -22,19 +23,6 @@ inline const HandDescription& planarFinger() {
 inline const HandDescription& barrettHand() {
   static const HandDescription desc = loadUrdfFile(std::string(HANDSIM_SOURCE_DIR) + "/model/hands/barrett_bh8.urdf");
   return desc;
-}
-
-/// The URDF's inertial values (model/hands/planar_finger.urdf comment).
-inline PlanarFingerInertia planarFingerInertia(double g) {
-  PlanarFingerInertia p;
-  p.m1_kg = 0.062139;
-  p.m2_kg = 0.041377;
-  p.lc1_m = 0.025;
-  p.lc2_m = 0.025;
-  p.I1_kgm2 = 1.2945625e-05;
-  p.I2_kgm2 = 8.6202083e-06;
-  p.g_m_per_s2 = g;
-  return p;
 }
 
 inline ModelOptions planarOptions(bool gravity) {

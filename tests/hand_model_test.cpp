@@ -10,6 +10,7 @@
 #include "model/planar_dynamics.h"
 #include "model/planar_kinematics.h"
 #include "tests/test_util.h"
+#include "tests/planar_finger_inertia.h"
 
 using namespace handsim;
 
@@ -23,20 +24,6 @@ constexpr double kDynRelTol = 1e-10;
 constexpr int kSamples = 1000;
 
 Eigen::Vector3d toEigen(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
-
-// The planar finger's constants as written in planar_finger.urdf.
-PlanarFingerInertia planarInertia() {
-  PlanarFingerInertia p;
-  p.l1_m = 0.05;
-  p.m1_kg = 0.062139;
-  p.m2_kg = 0.041377;
-  p.lc1_m = 0.025;
-  p.lc2_m = 0.025;
-  p.I1_kgm2 = 1.2945625e-05;
-  p.I2_kgm2 = 8.6202083e-06;
-  p.g_m_per_s2 = 9.80665;
-  return p;
-}
 
 }  // namespace
 
@@ -158,7 +145,7 @@ TEST(HandModel, PlanarMassMatrixAndBiasMatchLagrangian) {
   HandModel model(test::planarDescription());
   model.finalize();
   SimTK::State s = model.makeState();
-  const PlanarFingerInertia p = planarInertia();
+  const PlanarFingerInertia p = handsim::testing::planarFingerInertia();
   test::Rng rng(3);
   double worstM = 0, worstB = 0;
   for (int i = 0; i < kSamples; ++i) {

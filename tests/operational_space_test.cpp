@@ -16,6 +16,7 @@
 #include "model/planar_kinematics.h"
 #include "model/urdf_loader.h"
 #include "tests/control_test_util.h"
+#include "tests/planar_finger_inertia.h"
 
 using namespace handsim;
 
@@ -30,17 +31,6 @@ Eigen::MatrixXd axes(const StationTask& t) {
   for (size_t i = 0; i < t.axes_W.size(); ++i)
     for (int c = 0; c < 3; ++c) P(i, c) = t.axes_W[i][c];
   return P;
-}
-
-// The planar finger URDF's mass properties (model/hands/planar_finger.urdf).
-PlanarFingerInertia planarFingerUrdfInertia() {
-  PlanarFingerInertia p;
-  p.m1_kg = 0.062139;
-  p.m2_kg = 0.041377;
-  p.lc1_m = p.lc2_m = 0.025;
-  p.I1_kgm2 = 1.2945625e-05;
-  p.I2_kgm2 = 8.6202083e-06;
-  return p;
 }
 
 struct Fingers {
@@ -76,7 +66,7 @@ TEST(OperationalSpace, PlanarLambdaAndBiasMatchTheClosedForm) {
   ASSERT_EQ(task.axes_W.size(), 2u);
   const OperationalSpace os = su.compute(task, u);
   // closed form: Λ_plane = (J M⁻¹ Jᵀ)⁻¹ in the plane's (x, y) axes
-  const PlanarFingerInertia pi = planarFingerUrdfInertia();
+  const PlanarFingerInertia pi = handsim::testing::planarFingerInertia();
   const Eigen::Vector2d qe(q[0], q[1]), ue(u[0], u[1]);
   const Eigen::Matrix2d J = planarJacobian(PlanarFingerGeometry{}, qe), M = planarMassMatrix(pi, qe);
   const Eigen::Matrix2d Lambda_cf = (J * M.inverse() * J.transpose()).inverse();

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "tests/control_test_util.h"
+#include "tests/planar_finger_inertia.h"
 
 #include <cmath>
 #include <cstdio>
@@ -55,17 +56,6 @@ double secondOrder(double wn, double zeta, double e0, double ed0, double t) {
 }
 
 using test::tipAt;
-
-// The planar finger URDF's mass properties (model/hands/planar_finger.urdf), for the closed-form G(q).
-PlanarFingerInertia planarFingerUrdfInertia() {
-  PlanarFingerInertia p;
-  p.m1_kg = 0.062139;
-  p.m2_kg = 0.041377;
-  p.lc1_m = p.lc2_m = 0.025;
-  p.I1_kgm2 = 1.2945625e-05;
-  p.I2_kgm2 = 8.6202083e-06;
-  return p;
-}
 
 }  // namespace
 
@@ -168,7 +158,7 @@ TEST(TaskSpaceControl, JacobianTransposePdSettlesAtGravityBalance) {
   simulate(model, s, 4.0, [](const SimTK::State&) {});
   model.system().realize(s, SimTK::Stage::Velocity);
   const ControlSample cs = pd.sample(s);
-  const PlanarFingerInertia p = planarFingerUrdfInertia();
+  const PlanarFingerInertia p = handsim::testing::planarFingerInertia();
   const Eigen::Vector2d q(cs.q[0], cs.q[1]);
   const Eigen::Matrix2d J = planarJacobian(PlanarFingerGeometry{}, q);
   const Eigen::Vector2d e(cs.p_des_W[0][0] - cs.p_W[0][0], cs.p_des_W[0][2] - cs.p_W[0][2]);
@@ -267,7 +257,7 @@ TEST(TaskSpaceControl, JacobianTransposePdPerAxisStiffnessSettlesAtGravityBalanc
   simulate(model, s, 4.0, [](const SimTK::State&) {});
   model.system().realize(s, SimTK::Stage::Velocity);
   const ControlSample cs = pd.sample(s);
-  const PlanarFingerInertia p = planarFingerUrdfInertia();
+  const PlanarFingerInertia p = handsim::testing::planarFingerInertia();
   const Eigen::Vector2d q(cs.q[0], cs.q[1]);
   const Eigen::Matrix2d J = planarJacobian(PlanarFingerGeometry{}, q);
   const Eigen::Vector2d e(cs.p_des_W[0][0] - cs.p_W[0][0], cs.p_des_W[0][2] - cs.p_W[0][2]);
