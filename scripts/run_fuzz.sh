@@ -9,7 +9,8 @@ secs=${1:-60}
 bash scripts/setup.sh clang-14 libclang-rt-14-dev   # libFuzzer's runtime is in libclang-rt
 start=$(date +%s)
 cmake -S . -B build-fuzz -DHANDSIM_FUZZ=ON -DHANDSIM_BUILD_TESTS=OFF -DHANDSIM_BUILD_BENCH=OFF \
-  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo > /dev/null
+  -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_C_COMPILER=clang-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only" > /dev/null
 cmake --build build-fuzz --target fuzz_urdf fuzz_config -j"$(nproc)"
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 export LSAN_OPTIONS=suppressions=$(pwd)/scripts/sanitizer/lsan.supp:print_suppressions=0

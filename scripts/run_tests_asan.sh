@@ -3,6 +3,8 @@
 # whole test suite under it. Any sanitizer finding fails the test that hit it
 # (UBSan: -fno-sanitize-recover, halt_on_error). Suppressions: only third-party
 # code, listed with the reason in scripts/sanitizer/*.supp.
+# -O1 -g1 (preset): ASan's recommended level and line tables for its stack traces; about
+# half the compile time of RelWithDebInfo's -O2 -g (the CI's 30-minute budget).
 # -Wno-maybe-uninitialized (preset): GCC 12 false positives inside libstdc++'s
 # <regex> under -fsanitize (std::function in _NFA::_M_insert_repeat).
 # -Wno-array-bounds (preset): GCC 12 false positives inside Simbody's Vec.h/Row.h
