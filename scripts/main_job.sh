@@ -32,4 +32,7 @@ $py plots/sweep_figures.py "$out/grasp_sweep" --out "$out/figures"
 # kind plan: grasps of the mug found by simulated annealing, the top 3 run in the dynamics
 ./build/handsim run "$cfg/barrett_plan_mug.yaml" --out "$out/mug_plan" --plot
 cp "$out/mug_plan/plan_energy.png" "$out/mug_plan/plan_grasps.png" "$out/figures/"
-echo "main job: CSV in $out/paper_*/, $out/stiffness_sweep/, $out/force_sweep/, $out/mug_grasp/, $out/grasp_sweep/, $out/mug_plan/; figures in $out/figures/"
+# the GraspIt!+vision loop: see, estimate, plan, grasp with the Puma, servo, monitor
+./build/handsim run "$cfg/vision_arm_mug.yaml" --out "$out/vision_arm_mug" --plot
+for f in camera_view arm_camera_view servo_error; do cp "$out/vision_arm_mug/$f.png" "$out/figures/vision_$f.png"; done
+echo "main job: CSV in $out/paper_*/, $out/stiffness_sweep/, $out/force_sweep/, $out/mug_grasp/, $out/grasp_sweep/, $out/mug_plan/, $out/vision_arm_mug/; figures in $out/figures/"
