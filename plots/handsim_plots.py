@@ -132,7 +132,7 @@ def read_csv_rows(path, needed=(), allow_empty=True):
     if not rows and not allow_empty:
         raise InputError(f"{path}: no rows")
     missing = [c for c in needed if c not in header]
-    if missing and (rows or header):
+    if missing and header:  # an empty file is "no rows", not missing columns
         raise InputError(f"{path}: missing column(s) {', '.join(missing)}")
     return rows
 

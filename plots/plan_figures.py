@@ -20,16 +20,9 @@ import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import handsim_plots as hp  # noqa: E402
-
-DPI = 150
-META = {"Software": None}
+import handsim_plots as hp  # noqa: E402  (the Agg backend, save_figure's fixed dpi and metadata)
+import matplotlib.pyplot as plt  # noqa: E402
 
 
 def energy_figure(rows, path_csv, out):
@@ -59,8 +52,7 @@ def energy_figure(rows, path_csv, out):
     ax.legend(h1 + h2, l1 + l2, fontsize=7, ncol=2, loc="upper right")
     ax.set_title("simulated annealing: energy and temperature per step")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "plan_energy.png"), dpi=DPI, metadata=META)
-    plt.close(fig)
+    hp.save_figure(fig, out, "plan_energy")
 
 
 def grasps_figure(rows, path_csv, out):
@@ -91,8 +83,7 @@ def grasps_figure(rows, path_csv, out):
     ax_v.set_xticks(ranks)
     ax_v.grid(alpha=0.3, axis="y")
     fig.tight_layout()
-    fig.savefig(os.path.join(out, "plan_grasps.png"), dpi=DPI, metadata=META)
-    plt.close(fig)
+    hp.save_figure(fig, out, "plan_grasps")
 
 
 def main(argv):

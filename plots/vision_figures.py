@@ -27,16 +27,9 @@ import math
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-import handsim_plots as hp  # noqa: E402
-
-DPI = 150
-META = {"Software": None}
+import handsim_plots as hp  # noqa: E402  (the Agg backend, save_figure's fixed dpi and metadata)
+import matplotlib.pyplot as plt  # noqa: E402
 PHASES = ["move", "approach", "close", "lift", "servo"]
 
 
@@ -110,14 +103,6 @@ def image_axes(cam, title):
     return fig, ax
 
 
-def save(fig, out, name):
-    path = os.path.join(out, name)
-    fig.tight_layout()
-    fig.savefig(path, dpi=DPI, metadata=META)
-    plt.close(fig)
-    print(path)
-
-
 def pipeline_view(run, out):
     feats_path = os.path.join(run, "features.csv")
     rows = hp.read_csv_rows(feats_path, ["px_O_m", "py_O_m", "pz_O_m", "u_true_px", "v_true_px", "u_measured_px",
@@ -134,7 +119,8 @@ def pipeline_view(run, out):
     ax.plot([hp.cell(r, "u_measured_px", feats_path) for r in rows], [hp.cell(r, "v_measured_px", feats_path) for r in rows], "x",
             color="C0", label="measured (with noise)")
     ax.legend(fontsize=8, loc="upper right")
-    save(fig, out, "camera_view.png")
+    fig.tight_layout()
+    hp.save_figure(fig, out, "camera_view")
 
 
 def arm_figures(run, out):
@@ -157,7 +143,8 @@ def arm_figures(run, out):
         outline(ax, cam, R, p, features, color="k", lw=2.2 - 0.4 * min(n, 3), alpha=0.4 + 0.6 * n / max(1, len(marks) - 1),
                 label=f"t = {t[i]:.2f} s")
     ax.legend(fontsize=8, loc="lower left")
-    save(fig, out, "arm_camera_view.png")
+    fig.tight_layout()
+    hp.save_figure(fig, out, "arm_camera_view")
     # servo error and slip vs time, phases shaded
     fig, (a1, a2) = plt.subplots(2, 1, figsize=(7, 5.6), sharex=True)
     a1b = a1.twinx()
@@ -182,7 +169,8 @@ def arm_figures(run, out):
     a2.legend(fontsize=8)
     for a in (a1, a2):
         a.grid(alpha=0.3)
-    save(fig, out, "servo_error.png")
+    fig.tight_layout()
+    hp.save_figure(fig, out, "servo_error")
 
 
 def sweep_figure(sweep, out):
@@ -205,7 +193,8 @@ def sweep_figure(sweep, out):
     a1.legend(fontsize=8)
     rate = sum(held) / len(held)
     fig.suptitle(f"pose estimation error vs pixel noise; arm success {100 * rate:.0f} % of {len(held)} runs", fontsize=10)
-    save(fig, out, "pose_error.png")
+    fig.tight_layout()
+    hp.save_figure(fig, out, "pose_error")
 
 
 def main(argv):
