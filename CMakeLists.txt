@@ -58,9 +58,10 @@ add_library(handsim STATIC
   ${HANDSIM_CONTACT_SOURCES} ${HANDSIM_EXPERIMENTS_SOURCES})
 target_include_directories(handsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
 target_compile_options(handsim PUBLIC -UNDEBUG)
-target_compile_definitions(handsim PUBLIC
-  HANDSIM_VERSION="${PROJECT_VERSION}"
-  HANDSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+target_compile_definitions(handsim PUBLIC HANDSIM_VERSION="${PROJECT_VERSION}")
+# The source tree's path is compiled into one file only (model/data_files.cpp, the
+# fallback for shipped data files); the rest of the library does not depend on it.
+set_property(SOURCE model/data_files.cpp APPEND PROPERTY COMPILE_DEFINITIONS HANDSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 target_link_libraries(handsim PUBLIC
   SimTKsimbody SimTKmath SimTKcommon
   Eigen3::Eigen
@@ -101,3 +102,11 @@ if(HANDSIM_BUILD_BENCH)
     add_subdirectory(bench)
   endif()
 endif()
+
+# `cmake --install`: the program and the files it reads at run time (model/data_files.h
+# finds them in PREFIX/share/handsim beside PREFIX/bin/handsim, so no source tree is needed).
+include(GNUInstallDirs)
+install(TARGETS handsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/plots FILES_MATCHING PATTERN "*.py")
+install(FILES contact/materials.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/contact)
+install(FILES experiments/view_template.html DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/experiments)

@@ -1,3 +1,5 @@
+# Benchmarks read the source tree's configs and hands.
+add_compile_definitions(HANDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # Google Benchmark programs: one per *_bench.cpp. Timings live here, never in tests.
 file(GLOB HANDSIM_BENCHES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_bench.cpp)
 foreach(src ${HANDSIM_BENCHES})

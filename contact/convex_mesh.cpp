@@ -353,8 +353,14 @@ std::vector<ObjGroup> readObjGroups(const std::string& path, double scale_to_m) 
   if (in.bad()) meshError(path, "read error");
   if (!any_face) return {ObjGroup{"", 0, all}};
   std::vector<ObjGroup> out;
-  for (ObjGroup& g : groups)
-    if (!g.vertices.empty()) out.push_back(std::move(g));
+  for (ObjGroup& g : groups) {
+    if (g.vertices.empty()) continue;
+    // a convex part is a solid: at least 4 vertices (the hull's own checks catch coplanar ones)
+    if (g.vertices.size() < 4)
+      lineError(path, g.line, "group '" + g.name + "' has " + std::to_string(g.vertices.size()) +
+                                  " vertices in its faces: a convex part needs at least 4");
+    out.push_back(std::move(g));
+  }
   return out;
 }
 

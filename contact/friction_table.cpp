@@ -1,4 +1,6 @@
 #include "contact/friction_table.h"
+#include "model/data_files.h"
+#include "model/yaml_input_check.h"
 
 #include <yaml-cpp/yaml.h>
 
@@ -21,7 +23,7 @@ std::string pairName(const std::string& a, const std::string& b) {
 }  // namespace
 
 std::string defaultFrictionTablePath() {
-  return std::string(HANDSIM_SOURCE_DIR) + "/contact/materials.yaml";
+  return dataFile("contact/materials.yaml");
 }
 
 void setFrictionCoefficient(FrictionTable& table, const std::string& material_a,
@@ -44,6 +46,8 @@ FrictionTable parseFrictionTable(const std::string& yaml_text, const std::string
   FrictionTable table;
   table.source = source;
   YAML::Node root;
+  if (const std::string dup = findYamlInputError(yaml_text); !dup.empty())
+    throw std::invalid_argument("friction table " + source + ":" + dup);
   try {
     root = YAML::Load(yaml_text);
   } catch (const YAML::Exception& e) {

@@ -18,7 +18,7 @@ struct FrictionTable {
   std::string source;                                      ///< file or label, for messages
 };
 
-/// Path of the shipped table: HANDSIM_SOURCE_DIR/contact/materials.yaml.
+/// Path of the shipped table, contact/materials.yaml (model/data_files.h: the source tree or an install).
 std::string defaultFrictionTablePath();
 
 /// Parses the YAML text above. source names the text in error messages.

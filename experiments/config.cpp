@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "experiments/config_schema.h"
 #include "experiments/experiment.h"
 #include "experiments/kinds.h"
+#include "model/yaml_input_check.h"
 
 namespace handsim {
 
@@ -420,8 +422,20 @@ std::string SweepParameter::value(size_t i) const {
 YAML::Node readConfigYaml(const std::string& path) {
   std::error_code ec;
   if (!std::filesystem::exists(path, ec)) throw ConfigError(path + ": config file not found");
+  if (std::filesystem::is_directory(path, ec)) throw ConfigError(path + ": is a folder, expected a YAML config file");
+  std::ifstream in(path, std::ios::binary);
+  // a bound on the size: configs are kilobytes
+  constexpr std::uintmax_t kMaxConfigBytes = 16u << 20;
+  const std::uintmax_t bytes = std::filesystem::file_size(path, ec);
+  if (!ec && bytes > kMaxConfigBytes)
+    throw ConfigError(path + ": " + std::to_string(bytes) + " bytes: a config is at most " + std::to_string(kMaxConfigBytes) + " bytes");
+  if (!in) throw ConfigError(path + ": cannot open the config file");
+  std::ostringstream whole;
+  whole << in.rdbuf();
+  const std::string text = whole.str();
+  if (const std::string dup = findYamlInputError(text); !dup.empty()) throw ConfigError(path + ":" + dup);
   try {
-    return YAML::LoadFile(path);
+    return YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError(path + ":" + std::to_string(e.mark.line + 1) + ": YAML syntax error: " + e.msg);
   } catch (const YAML::Exception& e) {

@@ -64,13 +64,13 @@ class Section {
       return v;
     });
   }
-  /// An integer >= min.
+  /// An integer in [min, max] (every count is bounded: the bound is in the message).
   template <class M>
-  Section& integer(const std::string& key, M T::*m, long def, long min) {
-    return field(key, YAML::Node(std::to_string(def)), [m, min](const ConfigReader& r, const YAML::Node& v, const std::string& k, T& o) {
+  Section& integer(const std::string& key, M T::*m, long def, long min, long max = 1000000000000000L) {
+    return field(key, YAML::Node(std::to_string(def)), [m, min, max](const ConfigReader& r, const YAML::Node& v, const std::string& k, T& o) {
       const double x = r.number(v, k);
-      if (x < static_cast<double>(min) || x != std::floor(x) || x > 1e15)
-        r.fail(v, k, "must be an integer >= " + std::to_string(min));
+      if (x < static_cast<double>(min) || x != std::floor(x) || x > static_cast<double>(max))
+        r.fail(v, k, "must be an integer in [" + std::to_string(min) + ", " + std::to_string(max) + "], got " + formatDouble(x));
       o.*m = static_cast<M>(x);
       return v;
     });

@@ -30,7 +30,7 @@ CsvWriter::CsvWriter(const std::string& path, const std::vector<std::string>& he
     : path_(path), tmp_(path + ".partial"), columns_(header.size()) {
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd_ < 0) throw OutputError(path_, "open", errno);
-  for (size_t i = 0; i < header.size(); ++i) buf_ += (i ? "," : "") + header[i];
+  for (size_t i = 0; i < header.size(); ++i) buf_ += (i ? "," : "") + csvField(header[i]);
   buf_ += "\n";
 }
 
@@ -122,23 +122,21 @@ void CsvTable::row(const std::vector<double>& values) {
   body += "\n";
 }
 
+std::string csvField(const std::string& text) {
+  if (text.find_first_of(",\"\r\n") == std::string::npos) return text;
+  std::string q = "\"";
+  for (char c : text) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
 void CsvTable::rowText(const std::vector<std::string>& fields) {
-  for (size_t i = 0; i < fields.size(); ++i) {
-    const std::string& f = fields[i];
-    std::string q = f;
-    if (f.find_first_of(",\"\n") != std::string::npos) {
-      q = "\"";
-      for (char c : f) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-      q += "\"";
-    }
-    body += (i ? "," : "") + q;
-  }
+  for (size_t i = 0; i < fields.size(); ++i) body += (i ? "," : "") + csvField(fields[i]);
   body += "\n";
 }
 
 std::string CsvTable::text() const {
   std::string h;
-  for (size_t i = 0; i < header.size(); ++i) h += (i ? "," : "") + header[i];
+  for (size_t i = 0; i < header.size(); ++i) h += (i ? "," : "") + csvField(header[i]);
   return h + "\n" + body;
 }
 

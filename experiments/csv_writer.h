@@ -10,6 +10,10 @@ namespace handsim {
 /// Shortest decimal text that reads back to exactly `v` ("nan", "inf" for non-finite).
 std::string formatDouble(double v);
 
+/// One CSV field as RFC 4180 writes it: quoted (with `"` doubled) when it holds a comma,
+/// a quote, a CR or an LF; as is otherwise.
+std::string csvField(const std::string& text);
+
 /// Streams rows to a file. The file is written as `<path>.partial` and renamed
 /// to `path` by finish(); abandon() keeps it under `<stem>.partial.csv` so a
 /// half-written file is never mistaken for a finished one. A failed write

@@ -82,8 +82,9 @@ class ExperimentKind {
   /// Builds one run, checking every name and value against the model. Throws
   /// ConfigError naming the key before anything is written.
   virtual std::unique_ptr<ExperimentRun> build(const Config& cfg) const = 0;
-  /// The plots/ script and arguments for `--plot` on a run folder ("" for none).
-  virtual std::string plotCommand(const std::string& run_dir) const = 0;
+  /// The plots/ script and its arguments for `--plot` on a run folder (empty for none);
+  /// run as an argument vector, never through a shell.
+  virtual std::vector<std::string> plotCommand(const std::string& run_dir) const = 0;
 };
 
 }  // namespace handsim

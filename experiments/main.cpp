@@ -2,10 +2,13 @@
 // experiment (trajectory, grasp, teleop, tendon: `kind:` in the config) runs
 // through `run` and `sweep`; the old per-kind subcommands only say so.
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <iostream>
 
 #include "experiments/atomic_file.h"
+#include "experiments/child_process.h"
 #include "experiments/config.h"
 #include "experiments/experiment.h"
 #include "experiments/runner.h"
@@ -13,27 +16,29 @@
 #include "experiments/stop_signal.h"
 #include "experiments/sweep_driver.h"
 #include "experiments/csv_writer.h"
+#include "experiments/output_folder.h"
 #include "experiments/view.h"
 #include "model/hand_model.h"
 #include "model/model_error.h"
-#include "model/urdf_loader.h"
+#include "model/data_files.h"
 #include "model/urdf_loader.h"
 
 namespace {
 
-// Makes the plots of a run or sweep directory with Debian's python3 + matplotlib.
-int plot(const std::string& args) {
-  const std::string py = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string cmd = py + " " + std::string(HANDSIM_SOURCE_DIR) + "/plots/" + args;
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) std::cerr << "handsim: plotting failed: " << cmd << "\n";
+// Makes the plots of a run or sweep directory: plots/SCRIPT ARGS... with Debian's python3
+// + matplotlib, as an argument vector (no shell), the script from the install or source tree.
+int plot(std::vector<std::string> script_and_args) {
+  script_and_args.front() = handsim::dataFile("plots/" + script_and_args.front());
+  script_and_args.insert(script_and_args.begin(), handsim::pythonInterpreter());
+  const int rc = handsim::runProcess(script_and_args);
+  if (rc != 0) std::cerr << "handsim: error: plotting failed (exit " << rc << "): " << script_and_args[1] << "\n";
   return rc == 0 ? 0 : 2;
 }
 
 // Everything the command line sets.
 struct Args {
   std::string urdf_path, config_path, out_dir, shard_spec, inertia = "repair";
-  bool uncoupled = false, do_plot = false, slurm = false, do_view = false;
+  bool uncoupled = false, do_plot = false, slurm = false, do_view = false, force = false;
   handsim::ViewOptions view;
   double view_force_scale_mm_per_N = 0;
   std::vector<double> view_png_t_s;
@@ -64,6 +69,7 @@ int doRun(const Args& a) {
   const handsim::Config cfg = handsim::loadConfig(a.config_path);
   if (cfg.sweep.present) std::cerr << "handsim: note: the sweep: section is ignored by `run` (use `sweep`)\n";
   const std::string out = a.defaultOut();
+  handsim::checkRunFolder(out, cfg, a.force);
   handsim::installStopSignalHandlers();
   const handsim::RunOutcome oc = handsim::runExperiment(cfg, out);
   std::cout << "run: " << cfg.kind << " " << oc.status << " at t = " << oc.t_end_s << " s"
@@ -71,7 +77,7 @@ int doRun(const Args& a) {
   for (const auto& [name, v] : oc.metrics.items()) std::cout << "  " << name << " = " << v.dump() << "\n";
   if (!oc.verdict.empty()) std::cout << "  " << oc.verdict << "\n";
   for (const std::string& w : oc.warnings) std::cerr << "handsim: warning: " << w << "\n";
-  const std::string plot_cmd = cfg.experiment->plotCommand(out);
+  const std::vector<std::string> plot_cmd = cfg.experiment->plotCommand(out);
   // a signal after the last sample: the run is complete, the exit code still says it was stopped
   if (const int sig = handsim::stopSignal()) return 128 + sig;
   if (a.do_plot && cfg.output.plots && !plot_cmd.empty() && plot(plot_cmd) != 0) return 2;
@@ -129,17 +135,19 @@ int sweepExitCode(const Args& a, const handsim::SweepReport& r) {
     std::cerr << "handsim: error: " << r.errors << " runs raised an error (failed, reason in summary.csv)\n";
     return 3;
   }
-  if (a.do_plot) plot("sweep_figures.py " + a.sweep.out_dir + " --out " + a.sweep.out_dir);
+  if (a.do_plot && plot({"sweep_figures.py", a.sweep.out_dir, "--out", a.sweep.out_dir}) != 0) return 2;
   return 0;
 }
 
 int doSweep(Args a) {
   if (!a.shard_spec.empty()) a.sweep.shard = handsim::parseShard(a.shard_spec);
   a.sweep.out_dir = a.defaultOut();
+  handsim::refuseSystemFolder(a.sweep.out_dir);
   handsim::installStopSignalHandlers();
   const handsim::SweepReport r = handsim::runSweep(a.config_path, a.sweep);
   std::cout << "sweep: " << r.selected << " of " << r.total << " runs selected, " << r.ran << " ran, " << r.skipped
-            << " skipped (complete), " << r.failed << " failed -> " << a.sweep.out_dir << "\n";
+            << " skipped (complete)" << (r.stale ? ", " + std::to_string(r.stale) + " re-run (config changed)" : "")
+            << ", " << r.failed << " failed -> " << a.sweep.out_dir << "\n";
   return sweepExitCode(a, r);
 }
 
@@ -167,6 +175,68 @@ void addSweepOptions(CLI::App* sweep_cmd, Args& a, CLI::Option*& array_opt) {
   slurm_flag->excludes(sweep_cmd->get_option("--shard"))->excludes(sweep_cmd->get_option("--jobs"));
 }
 
+// Levenshtein distance (for "did you mean").
+size_t editDistance(const std::string& a, const std::string& b) {
+  std::vector<size_t> row(b.size() + 1);
+  for (size_t j = 0; j <= b.size(); ++j) row[j] = j;
+  for (size_t i = 1; i <= a.size(); ++i) {
+    size_t diag = row[0];
+    row[0] = i;
+    for (size_t j = 1; j <= b.size(); ++j) {
+      const size_t up = row[j];
+      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      diag = up;
+    }
+  }
+  return row[b.size()];
+}
+
+// The nearest of `names` to `word` when it is close enough to be a typo ("" if none).
+std::string nearest(const std::string& word, const std::vector<std::string>& names) {
+  std::string best;
+  size_t best_d = std::max<size_t>(2, word.size() / 3) + 1;
+  for (const std::string& n : names)
+    if (const size_t d = editDistance(word, n); d < best_d) {
+      best_d = d;
+      best = n;
+    }
+  return best;
+}
+
+// The long option names of a (sub)command, with their dashes.
+std::vector<std::string> longOptions(const CLI::App& app) {
+  std::vector<std::string> names;
+  for (const CLI::Option* o : app.get_options())
+    for (const std::string& n : o->get_lnames()) names.push_back("--" + n);
+  return names;
+}
+
+// CLI11's message, with an unknown command or flag named and the nearest one suggested.
+std::string parseErrorMessage(CLI::App& app, int argc, char** argv, const std::string& what) {
+  std::vector<std::string> commands;
+  for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) commands.push_back(sub->get_name());
+  if (argc < 2 || argv[1][0] == '-') {
+    if (argc < 2) return "no command given: one of model, run, sweep, merge, view";
+  } else if (std::find(commands.begin(), commands.end(), argv[1]) == commands.end()) {
+    const std::string near = nearest(argv[1], commands);
+    return "unknown command '" + std::string(argv[1]) + "'" + (near.empty() ? "" : " (did you mean '" + near + "'?)") +
+           ": one of model, run, sweep, merge, view";
+  }
+  // an unknown flag of the command given
+  const CLI::App* sub = argc >= 2 && argv[1][0] != '-' ? app.get_subcommand(argv[1]) : &app;
+  const std::vector<std::string> known = longOptions(*sub);
+  for (int i = 2; i < argc; ++i) {
+    std::string arg = argv[i];
+    if (arg.rfind("--", 0) != 0 || arg == "--") continue;
+    arg = arg.substr(0, arg.find('='));
+    if (std::find(known.begin(), known.end(), arg) != known.end()) continue;
+    const std::string near = nearest(arg, known);
+    return "unknown option '" + arg + "' for `handsim " + sub->get_name() + "`" +
+           (near.empty() ? "" : " (did you mean '" + near + "'?)");
+  }
+  return what;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -184,6 +254,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--out", a.out_dir, "Output directory (default: out/<config name>)");
   run_cmd->add_flag("--plot", a.do_plot, "Also make the kind's figures (plots/)");
   run_cmd->add_flag("--view", a.do_view, "Also write DIR/view.html (handsim view)");
+  run_cmd->add_flag("--force", a.force, "Write into DIR even if it holds another config's run or other files");
   auto* sweep_cmd = app.add_subcommand("sweep", "Run a parameter sweep (any kind): DIR/runs/<id>/..., DIR/summary.csv");
   CLI::Option* array_opt = nullptr;
   addSweepOptions(sweep_cmd, a, array_opt);
@@ -195,7 +266,18 @@ int main(int argc, char** argv) {
   view_cmd->add_option("--force-scale-mm-per-N", a.view_force_scale_mm_per_N, "Arrow length per newton (default: 40 mm at the peak force)")
       ->check(CLI::PositiveNumber);
   view_cmd->add_option("--png", a.view_png_t_s, "Also render DIR/view_t<T>.png at time T (s; plan: grasp rank) with headless Chromium (repeatable)")
-      ->expected(1);
+      ->expected(1)
+      ->check(CLI::Validator(
+          [](std::string& v) {
+            double t = 0;
+            try {
+              t = std::stod(v);
+            } catch (const std::exception&) {
+              return std::string("expected a time in seconds (a number >= 0), got '" + v + "'");
+            }
+            return std::isfinite(t) && t >= 0 ? std::string() : "expected a finite time in seconds >= 0, got '" + v + "'";
+          },
+          "TIME"));
   view_cmd->add_flag("--mp4", a.view_mp4, "Also render DIR/view.mp4 (6 s, up to 150 frames; headless Chromium + ffmpeg)");
   // The per-kind programs of earlier releases: `run` does them all now.
   CLI::App* old_cmds[3];
@@ -204,7 +286,14 @@ int main(int argc, char** argv) {
     old_cmds[k] = app.add_subcommand(old_names[k], std::string("Removed: use `handsim run CONFIG` with `kind: ") + old_names[k] + "`");
     old_cmds[k]->allow_extras();
   }
-  CLI11_PARSE(app, argc, argv);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);  // --help, --version
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "handsim: error: " << parseErrorMessage(app, argc, argv, e.what()) << " (handsim --help lists the commands)\n";
+    return 1;
+  }
 
   for (int k = 0; k < 3; ++k)
     if (*old_cmds[k]) {
@@ -225,6 +314,9 @@ int main(int argc, char** argv) {
   } catch (const handsim::OutputError& e) {
     std::cerr << "handsim: error: " << e.what() << " (meta.json says failed when it could be written; partial files are kept as *.partial.*)\n";
     return 5;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "handsim: error: out of memory (a count or size in the input too large for this machine?)\n";
+    return 1;
   } catch (const std::exception& e) {
     std::cerr << "handsim: error: " << e.what() << "\n";
     return 1;

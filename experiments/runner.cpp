@@ -4,6 +4,8 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "contact/integrators.h"
 #include "experiments/atomic_file.h"
@@ -39,6 +41,11 @@ std::vector<int> movingJoints(const HandModel& model) {
   return moving;
 }
 
+// A file name with no folder part ("." and ".." excluded): all a meta.json may make us remove.
+bool isPlainFileName(const std::string& name) {
+  return !name.empty() && name != "." && name != ".." && name.find('/') == std::string::npos && name.find('\0') == std::string::npos;
+}
+
 // A previous run's files in out_dir must never pass for this run's results.
 void clearOutputs(const fs::path& dir, const ExperimentKind& kind) {
   fs::create_directories(dir);
@@ -46,6 +53,15 @@ void clearOutputs(const fs::path& dir, const ExperimentKind& kind) {
   for (const auto& f : kind.extraFiles()) names.push_back(f);
   const size_t n = names.size();
   for (size_t i = 0; i < n; ++i) names.push_back(partialName(names[i]));
+  // and what the folder's last run wrote (its meta.json's "files": plain names in this folder only)
+  std::ifstream old_meta(dir / "meta.json");
+  std::stringstream text;
+  text << old_meta.rdbuf();
+  const ordered_json old = ordered_json::parse(text.str(), nullptr, false);
+  if (old.is_object() && old.contains("files") && old["files"].is_object())
+    for (const auto& [name, written] : old["files"].items())
+      for (const ordered_json& f : {ordered_json(name), written})
+        if (f.is_string() && isPlainFileName(f.get<std::string>())) names.push_back(f.get<std::string>());
   for (const auto& f : names) fs::remove(dir / f);
 }
 
@@ -119,6 +135,9 @@ ordered_json metaHead(const Config& cfg, const RunOptions& options) {
   meta["handsim_version"] = HANDSIM_VERSION;
   meta["git_revision"] = HANDSIM_GIT_REV;
   meta["kind"] = cfg.kind;
+  std::error_code ec;
+  const fs::path config_file = fs::weakly_canonical(fs::absolute(cfg.source, ec), ec);
+  meta["config_file"] = cfg.source.empty() ? std::string() : ec ? cfg.source : config_file.string();
   return meta;
 }
 
@@ -322,6 +341,11 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
     // a stop signal in the kind's own work (a search, a nested run): the trajectory stays, meta.json says why
     writeAbortMeta(dir, cfg, options, "interrupted", e.what(), traj, csv.rows(), sim.t_end_s);
     throw;
+  } catch (const std::bad_alloc&) {
+    const std::string why = "out of memory in the " + cfg.kind + " kind's work after the simulation (a count or size in " +
+                            cfg.source + " too large for this machine?)";
+    writeAbortMeta(dir, cfg, options, "failed", why, traj, csv.rows(), sim.t_end_s);
+    throw std::runtime_error(why);
   }
   if (cfg.integrator.check_accuracy && out.ok) res.meta["accuracy_check"] = accuracyCheck(cfg, q_samples, out);
   out.metrics = res.metrics;

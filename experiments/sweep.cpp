@@ -16,24 +16,22 @@ size_t sweepSize(const SweepConfig& s) {
   return n;
 }
 
-std::string runId(const std::vector<std::pair<std::string, std::string>>& params) {
+std::string fnv1a64Hex(const std::string& text) {
   // FNV-1a 64
   uint64_t h = 1469598103934665603ull;
-  auto mix = [&](const std::string& s) {
-    for (unsigned char c : s) {
-      h ^= c;
-      h *= 1099511628211ull;
-    }
-  };
-  for (const auto& [path, value] : params) {
-    mix(path);
-    mix("=");
-    mix(value);
-    mix("\n");
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
   }
   char buf[17];
   std::snprintf(buf, sizeof buf, "%016" PRIx64, h);
   return buf;
+}
+
+std::string runId(const std::vector<std::pair<std::string, std::string>>& params) {
+  std::string text;
+  for (const auto& [path, value] : params) text += path + "=" + value + "\n";
+  return fnv1a64Hex(text);
 }
 
 std::vector<SweepRun> expandSweep(const SweepConfig& s, size_t max_runs) {

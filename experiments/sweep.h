@@ -25,6 +25,9 @@ size_t sweepSize(const SweepConfig& sweep);
 /// parameters give the same id on every machine and in every order of execution.
 std::string runId(const std::vector<std::pair<std::string, std::string>>& params);
 
+/// FNV-1a 64-bit hash of `text` as 16 hex digits (run ids, resolved-config hashes).
+std::string fnv1a64Hex(const std::string& text);
+
 /// A share of a sweep: runs with index % count == index_of_shard. "I/N", 0 <= I < N.
 struct Shard {
   int index = 0, count = 1;

@@ -28,13 +28,6 @@ namespace handsim {
 
 namespace {
 
-std::string csvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
 std::string jsonNumberText(const ordered_json& v) {
   if (v.is_null()) return "nan";
   if (v.is_number_integer()) return std::to_string(v.get<long long>());
@@ -149,6 +142,11 @@ PreparedSweep prepareSweep(const std::string& config_path, const SweepOptions& o
                       std::to_string(static_cast<long long>(est_bytes / 1e9)) +
                       " GB); pass --yes to run more than " + std::to_string(opt.max_runs_without_yes));
   }
+  // every run's config is parsed and held before the first run (tens of kB each): a hard bound
+  constexpr size_t kMaxSweepRuns = 100000;
+  if (n > kMaxSweepRuns)
+    throw ConfigError(config_path + ": sweep has " + std::to_string(n) + " runs: at most " + std::to_string(kMaxSweepRuns) +
+                      " in one sweep, even with --yes (split it into several configs)");
   PreparedSweep p;
   p.runs = expandSweep(base.sweep);
   // Validate every run's config before writing anything.
@@ -211,16 +209,26 @@ size_t prepareSweepDir(const std::string& config_path, const SweepOptions& opt) 
 
 namespace {
 
-// The runs of this shard still to do (finished ones are skipped with --resume).
-std::vector<size_t> runsToDo(const std::vector<SweepRun>& runs, const SweepOptions& opt, const fs::path& out,
-                             SweepReport& rep) {
+// The hash of a run's whole resolved config (every default, absolute paths), kept in its
+// meta.json: --resume skips a finished run only when its config is unchanged.
+std::string configHash(const Config& cfg) { return fnv1a64Hex(configToJson(cfg)); }
+
+// The runs of this shard still to do: with --resume, the finished ones whose resolved
+// config hash matches are skipped; a finished run whose config changed is done again.
+std::vector<size_t> runsToDo(const PreparedSweep& p, const SweepOptions& opt, const fs::path& out, SweepReport& rep) {
   std::vector<size_t> todo;
-  for (size_t i = 0; i < runs.size(); ++i) {
-    if (opt.shard && !opt.shard->contains(runs[i])) continue;
+  for (size_t i = 0; i < p.runs.size(); ++i) {
+    if (opt.shard && !opt.shard->contains(p.runs[i])) continue;
     ++rep.selected;
-    if (opt.resume && !readMeta(out / "runs" / runs[i].id).is_null()) {
-      ++rep.skipped;
-      continue;
+    if (opt.resume) {
+      const ordered_json meta = readMeta(out / "runs" / p.runs[i].id);
+      const bool same = !meta.is_null() && meta.contains("sweep") && meta["sweep"].is_object() &&
+                        meta["sweep"].value("config_hash", "") == configHash(p.configs[i]);
+      if (same) {
+        ++rep.skipped;
+        continue;
+      }
+      if (!meta.is_null()) ++rep.stale;
     }
     todo.push_back(i);
   }
@@ -241,10 +249,11 @@ void removeDeadTempDirs(const fs::path& out, const std::string& my_tag) {
   }
 }
 
-ordered_json sweepMeta(const SweepRun& r) {
+ordered_json sweepMeta(const SweepRun& r, const Config& cfg) {
   ordered_json sm;
   sm["run_index"] = r.index;
   sm["run_id"] = r.id;
+  sm["config_hash"] = configHash(cfg);
   ordered_json values = ordered_json::array(), paths = ordered_json::array();
   for (const auto& kv : r.params) values.push_back(kv.second);
   for (const auto& kv : r.params) paths.push_back(kv.first);
@@ -255,11 +264,11 @@ ordered_json sweepMeta(const SweepRun& r) {
 
 // A failed run's meta.json (the run could not start, or raised an exception):
 // listed in summary.csv with its reason. Throws OutputError.
-void writeFailedMeta(const SweepRun& r, const fs::path& dir, const std::string& reason) {
+void writeFailedMeta(const SweepRun& r, const Config& cfg, const fs::path& dir, const std::string& reason) {
   ordered_json meta;
   meta["run_index"] = r.index;
   meta["run_id"] = r.id;
-  meta["sweep"] = sweepMeta(r);
+  meta["sweep"] = sweepMeta(r, cfg);
   meta["status"] = "failed";
   meta["t_end_s"] = 0.0;
   meta["reason"] = reason;
@@ -302,7 +311,7 @@ RunEnd runOne(const SweepRun& r, const Config& cfg, const fs::path& out, const s
   fs::remove_all(tmp_dir);
   fs::create_directories(tmp_dir);
   RunOptions ro;
-  ro.sweep_meta_json = sweepMeta(r).dump();
+  ro.sweep_meta_json = sweepMeta(r, cfg).dump();
   RunEnd end = RunEnd::Failed;
   try {
     injectThrowForTest(r);
@@ -317,7 +326,7 @@ RunEnd runOne(const SweepRun& r, const Config& cfg, const fs::path& out, const s
     throw;
   } catch (const std::exception& e) {
     // a run that cannot even start, or that raised an exception, is a failed run, listed with its reason
-    writeFailedMeta(r, tmp_dir, e.what());
+    writeFailedMeta(r, cfg, tmp_dir, e.what());
     end = RunEnd::Error;
   }
   return commitRunDir(tmp_dir, final_dir) ? end : RunEnd::Failed;
@@ -387,7 +396,7 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
   const fs::path out(opt.out_dir);
   SweepReport rep;
   rep.total = runs.size();
-  const std::vector<size_t> todo = runsToDo(runs, opt, out, rep);
+  const std::vector<size_t> todo = runsToDo(prepared, opt, out, rep);
   const std::string my_tag = hostPidTag();
   removeDeadTempDirs(out, my_tag);
 

@@ -30,6 +30,7 @@ struct SweepReport {
   size_t total = 0;     ///< runs in the whole sweep
   size_t selected = 0;  ///< runs in this shard
   size_t ran = 0, skipped = 0, failed = 0;
+  size_t stale = 0;             ///< finished runs done again by --resume: their resolved config changed
   size_t errors = 0;            ///< failed runs that raised an exception (not a numerical failure)
   size_t not_done = 0;          ///< runs of this shard left undone because the sweep stopped
   int stop_signal = 0;          ///< SIGINT / SIGTERM if a signal stopped the sweep

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cctype>
 #include <filesystem>
 #include <fstream>
 #include <map>
@@ -13,6 +14,8 @@
 #include <tuple>
 #include <unistd.h>
 
+#include "experiments/child_process.h"
+#include "model/data_files.h"
 #include "contact/contact_force.h"
 #include "contact/contact_object.h"
 #include "contact/convex_mesh.h"
@@ -54,12 +57,14 @@ struct CsvFile {
   }
 };
 
-// The fields of one CSV line (a quoted field may hold commas).
+// The fields of one CSV line, RFC 4180: a quoted field may hold commas, and "" in it is a quote.
 std::vector<std::string> splitCsvLine(const std::string& line) {
   std::vector<std::string> out(1);
   bool quoted = false;
-  for (char ch : line) {
-    if (ch == '"') quoted = !quoted;
+  for (size_t i = 0; i < line.size(); ++i) {
+    const char ch = line[i];
+    if (ch == '"' && quoted && i + 1 < line.size() && line[i + 1] == '"') out.back() += line[++i];
+    else if (ch == '"') quoted = !quoted;
     else if (ch == ',' && !quoted) out.emplace_back();
     else if (ch != '\r') out.back() += ch;
   }
@@ -476,11 +481,12 @@ std::string pageHtml(const json& data, const ViewOptions& opt) {
   const char* env = std::getenv("HANDSIM_THREE_JS_DIR");
   const fs::path three = !opt.three_js_dir.empty() ? opt.three_js_dir : env ? env : HANDSIM_THREE_JS_DIR;
   const std::string deb = "Debian package libjs-three: scripts/setup.sh installs it";
-  const fs::path tpl = fs::path(HANDSIM_SOURCE_DIR) / "experiments" / "view_template.html";
+  const fs::path tpl = dataFile("experiments/view_template.html");
   std::string html = readAsset(tpl, "the handsim source tree");
   std::string payload = data.dump();
-  // "</" inside a script element would end it
-  for (size_t at = 0; (at = payload.find("</", at)) != std::string::npos; at += 3) payload.replace(at, 2, "<\\/");
+  // no '<' at all inside the script element: "</script>" would end it and "<!--" would hide the
+  // rest of the page; JSON text has '<' only inside strings, where \u003c is the same character
+  for (size_t at = 0; (at = payload.find('<', at)) != std::string::npos; at += 6) payload.replace(at, 1, "\\u003c");
   fill(html, "/*@THREE_JS@*/", readAsset(three / "three.min.js", deb), tpl.string());
   fill(html, "/*@ORBIT_CONTROLS@*/", readAsset(three / "examples/js/controls/OrbitControls.js", deb), tpl.string());
   fill(html, "/*@VIEW_DATA@*/", payload, tpl.string());
@@ -558,11 +564,28 @@ std::string base64Decode(const std::string& in) {
   return out;
 }
 
-// The headless Chromium command line of the view tests and renders.
-std::string chromiumCommand(int width_px, int height_px) {
+// The headless Chromium argument vector of the view's renders (no shell: paths are only arguments).
+std::vector<std::string> chromiumArgs(int width_px, int height_px) {
   const char* env = std::getenv("HANDSIM_CHROMIUM");
-  return std::string(env ? env : "chromium") + " --headless --no-sandbox --use-gl=swiftshader --enable-unsafe-swiftshader" +
-         " --hide-scrollbars --window-size=" + std::to_string(width_px) + "," + std::to_string(height_px);
+  return {env ? env : "chromium", "--headless", "--no-sandbox", "--use-gl=swiftshader", "--enable-unsafe-swiftshader",
+          "--hide-scrollbars", "--disable-background-networking", "--disable-component-update", "--disable-sync",
+          "--no-first-run", "--window-size=" + std::to_string(width_px) + "," + std::to_string(height_px)};
+}
+
+// file:// URL of a local file, its path percent-encoded (a '#', '%', '?' or space is then only a name).
+std::string fileUrl(const std::string& path) {
+  static const char* hex = "0123456789ABCDEF";
+  std::string url = "file://";
+  for (unsigned char c : fs::absolute(path).string()) {
+    if (std::isalnum(c) || c == '/' || c == '-' || c == '_' || c == '.' || c == '~') {
+      url += static_cast<char>(c);
+    } else {
+      url += '%';
+      url += hex[c >> 4];
+      url += hex[c & 15];
+    }
+  }
+  return url;
 }
 
 const char* kChromiumHint = "Debian package chromium, installed by scripts/setup.sh; HANDSIM_CHROMIUM names another binary";
@@ -573,13 +596,13 @@ void recordViewMp4(const std::string& html_path, const std::string& mp4_path, in
                    int height_px) {
   const fs::path tmp = fs::temp_directory_path() / ("handsim_view_" + std::to_string(::getpid()));
   fs::create_directories(tmp);
-  const std::string url = "file://" + fs::absolute(html_path).string() + "#record=" + std::to_string(frames) +
+  const std::string url = fileUrl(html_path) + "#record=" + std::to_string(frames) +
                           "&w=" + std::to_string(width_px) + "&h=" + std::to_string(height_px);
   const std::string dom = (tmp / "dom.html").string();
   // one browser run renders every frame into the page's #record element
-  const std::string cmd = chromiumCommand(width_px, height_px) + " --virtual-time-budget=60000 --dump-dom '" + url + "' > '" +
-                          dom + "' 2> /dev/null";
-  const std::string text = std::system(cmd.c_str()) == 0 ? readAsset(dom, kChromiumHint) : "";
+  std::vector<std::string> argv = chromiumArgs(width_px, height_px);
+  argv.insert(argv.end(), {"--virtual-time-budget=60000", "--dump-dom", url});
+  const std::string text = runProcess(argv, {dom, true}) == 0 ? readAsset(dom, kChromiumHint) : "";
   const size_t a = text.find("<pre id=\"record\""), b = text.find("</pre>", a);
   if (a == std::string::npos || b == std::string::npos) throw ViewError(html_path + ": headless Chromium rendered no frames (" + kChromiumHint + ")");
   // data:image/png;base64,... one a line -> f0000.png ...
@@ -594,9 +617,11 @@ void recordViewMp4(const std::string& html_path, const std::string& mp4_path, in
     std::ofstream((tmp / name).string(), std::ios::binary) << base64Decode(line.substr(c + 7));
   }
   const std::string fps = formatDouble6(n / duration_s);
-  const std::string enc = "ffmpeg -y -loglevel error -framerate " + fps + " -i '" + (tmp / "f%04d.png").string() +
-                          "' -c:v libx264 -pix_fmt yuv420p -vf 'pad=ceil(iw/2)*2:ceil(ih/2)*2' '" + mp4_path + "'";
-  const int rc = n > 0 ? std::system(enc.c_str()) : 1;
+  // "file:" keeps an output name starting with '-' or holding ':' a plain file for ffmpeg
+  const std::vector<std::string> enc = {"ffmpeg", "-y", "-loglevel", "error", "-framerate", fps, "-i", (tmp / "f%04d.png").string(),
+                                        "-c:v", "libx264", "-pix_fmt", "yuv420p", "-vf", "pad=ceil(iw/2)*2:ceil(ih/2)*2",
+                                        "file:" + fs::absolute(mp4_path).string()};
+  const int rc = n > 0 ? runProcess(enc) : 1;
   fs::remove_all(tmp);
   if (rc != 0 || !fs::exists(mp4_path))
     throw ViewError(mp4_path + ": ffmpeg did not write it from " + std::to_string(n) + " frames (Debian package ffmpeg, installed by scripts/setup.sh)");
@@ -604,13 +629,13 @@ void recordViewMp4(const std::string& html_path, const std::string& mp4_path, in
 
 void screenshotView(const std::string& html_path, const std::string& fragment, const std::string& png_path,
                     int width_px, int height_px) {
-  const std::string url = "file://" + fs::absolute(html_path).string() + "#" + (fragment.empty() ? "" : fragment + "&") +
+  const std::string url = fileUrl(html_path) + "#" + (fragment.empty() ? "" : fragment + "&") +
                           "w=" + std::to_string(width_px) + "&h=" + std::to_string(height_px);
-  const std::string cmd = chromiumCommand(width_px, height_px) + " --virtual-time-budget=5000 --screenshot='" +
-                          fs::absolute(png_path).string() + "' '" + url + "' > /dev/null 2>&1";
+  std::vector<std::string> argv = chromiumArgs(width_px, height_px);
+  argv.insert(argv.end(), {"--virtual-time-budget=5000", "--screenshot=" + fs::absolute(png_path).string(), url});
   std::error_code ec;
   fs::remove(png_path, ec);
-  const int rc = std::system(cmd.c_str());
+  const int rc = runProcess(argv, {"/dev/null", true});
   if (rc != 0 || !fs::exists(png_path))
     throw ViewError(png_path + ": headless Chromium did not write it (" + kChromiumHint + ")");
 }

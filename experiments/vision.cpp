@@ -36,8 +36,8 @@ Section<CameraConfig> cameraSection() {
       .num("fy_px", &CameraConfig::fy_px, 2500, Check::Positive)
       .num("cx_px", &CameraConfig::cx_px, 320)
       .num("cy_px", &CameraConfig::cy_px, 240)
-      .integer("width_px", &CameraConfig::width_px, 640, 1)
-      .integer("height_px", &CameraConfig::height_px, 480, 1)
+      .integer("width_px", &CameraConfig::width_px, 640, 1, 100000)
+      .integer("height_px", &CameraConfig::height_px, 480, 1, 100000)
       .vec3("position_mm", &CameraConfig::position_m, {2000, 0, 500}, kMm)
       .vec3("target_mm", &CameraConfig::target_m, {0, 0, 0}, kMm)
       .vec3("up", &CameraConfig::up, {0, 0, 1});

@@ -3,9 +3,12 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <fstream>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+
+#include "model/yaml_input_check.h"
 
 namespace handsim {
 
@@ -169,7 +172,12 @@ HumanHandParams humanHandFromYaml(const YAML::Node& node, const std::string& whe
 HumanHandParams loadHumanHandYaml(const std::string& path) {
   YAML::Node root;
   try {
-    root = YAML::LoadFile(path);
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw YAML::BadFile(path);
+    std::ostringstream whole;
+    whole << in.rdbuf();
+    if (const std::string dup = findYamlInputError(whole.str()); !dup.empty()) throw std::invalid_argument(path + ":" + dup);
+    root = YAML::Load(whole.str());
   } catch (const YAML::BadFile&) {
     throw std::invalid_argument(path + ": cannot read the human hand file");
   } catch (const YAML::Exception& e) {

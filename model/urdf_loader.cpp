@@ -295,6 +295,45 @@ JointSpec convertJoint(const urdf::Joint& j, const std::string& source) {
   return out;
 }
 
+
+// The joints must form a tree: no joint whose parent is its child, no link with two parent
+// joints, no chain of joints that comes back to a link (each named in the error).
+void checkJointTree(const urdf::ModelInterface& model, const std::string& source) {
+  // names reach CSV headers, JSON and the viewer's page: printable text only
+  auto checkName = [&](const char* what, const std::string& name) {
+    for (unsigned char c : name)
+      if (c < 0x20 || c == 0x7f)
+        fail(source, std::string(what) + " name with a control character (code " + std::to_string(c) + "): names must be printable text");
+  };
+  for (const auto& [name, l] : model.links_) checkName("link", name);
+  for (const auto& [name, j] : model.joints_) checkName("joint", name);
+  std::map<std::string, std::string> parent_joint_of;  // child link -> its joint
+  for (const auto& [name, j] : model.joints_) {
+    if (j->parent_link_name == j->child_link_name)
+      fail(source, "joint '" + name + "': its parent and child are the same link '" + j->child_link_name + "'");
+    const auto [it, fresh] = parent_joint_of.emplace(j->child_link_name, name);
+    if (!fresh)
+      fail(source, "link '" + j->child_link_name + "' has two parent joints, '" + it->second + "' and '" + name +
+                       "': joints must form a tree");
+  }
+  // walk up from every link until a link known to reach a root; coming back to a link on
+  // the walk is a loop (each link is walked over once: linear in the links)
+  std::set<std::string> reaches_root;
+  for (const auto& [start, first_joint] : parent_joint_of) {
+    std::vector<std::string> walk{start};
+    std::set<std::string> on_walk{start};
+    std::string loop = first_joint;
+    for (auto it = parent_joint_of.find(start); it != parent_joint_of.end() && !reaches_root.count(walk.back());) {
+      const std::string& up = model.joints_.at(it->second)->parent_link_name;
+      if (!on_walk.insert(up).second)
+        fail(source, "joints form a loop through link '" + up + "' (joints " + loop + "): joints must form a tree");
+      walk.push_back(up);
+      it = parent_joint_of.find(up);
+      if (it != parent_joint_of.end()) loop += ", " + it->second;
+    }
+    reaches_root.insert(walk.begin(), walk.end());
+  }
+}
 }  // namespace
 
 HandDescription parseUrdfString(const std::string& xml, const std::string& source, const std::string& base_dir,
@@ -329,23 +368,31 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
     }
   } releaser{model};
 
+  // a bound on the size (a hand has tens of links; the checks below stay linear to quadratic)
+  constexpr size_t kMaxLinks = 4096;
+  if (model->links_.size() > kMaxLinks)
+    fail(source, std::to_string(model->links_.size()) + " links: at most " + std::to_string(kMaxLinks) + " are accepted");
   HandDescription desc;
   desc.name = model->getName();
   desc.source = source;
   if (!model->getRoot()) fail(source, "no root link");
   desc.root_link = model->getRoot()->name;
 
-  // Links and joints in tree order (parents first), depth-first from the root.
-  std::function<void(const urdf::Link&)> visit = [&](const urdf::Link& link) {
-    desc.links.push_back(convertLink(link, source, base_dir, options, desc.warnings, desc.inertia_repairs));
-    for (const auto& j : link.child_joints) {
-      desc.joints.push_back(convertJoint(*j, source));
-      const auto child = model->getLink(j->child_link_name);
-      if (!child) fail(source, "joint '" + j->name + "': child link '" + j->child_link_name + "' not found");
-      visit(*child);
+  checkJointTree(*model, source);
+  // Links and joints in tree order (parents first), depth-first from the root; an explicit
+  // stack (no recursion), so a long chain cannot overflow ours.
+  std::vector<std::pair<const urdf::Joint*, const urdf::Link*>> todo{{nullptr, model->getRoot().get()}};
+  while (!todo.empty()) {
+    const auto [joint, link] = todo.back();
+    todo.pop_back();
+    if (joint) desc.joints.push_back(convertJoint(*joint, source));
+    desc.links.push_back(convertLink(*link, source, base_dir, options, desc.warnings, desc.inertia_repairs));
+    for (auto j = link->child_joints.rbegin(); j != link->child_joints.rend(); ++j) {
+      const auto child = model->getLink((*j)->child_link_name);
+      if (!child) fail(source, "joint '" + (*j)->name + "': child link '" + (*j)->child_link_name + "' not found");
+      todo.emplace_back(j->get(), child.get());
     }
-  };
-  visit(*model->getRoot());
+  }
   // every link hangs from the root (a joint loop, e.g. parent == child, leaves some out)
   if (desc.links.size() != model->links_.size()) {
     for (const auto& [name, l] : model->links_) {
@@ -375,14 +422,14 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
     }
   }
 
-  // Massless links: only where the mass matrix stays regular.
-  std::function<bool(const std::string&)> massBeyond = [&](const std::string& link) {
-    const LinkSpec& l = desc.links[desc.findLink(link)];
-    if (l.has_inertial) return true;
-    for (const auto& j : desc.joints)
-      if (j.parent == link && massBeyond(j.child)) return true;
-    return false;
-  };
+  // Massless links: only where the mass matrix stays regular. mass_beyond[L]: L or a link
+  // below it has an <inertial>; joints are in preorder, so in reverse each child is final
+  // before its parent takes it up (linear, no recursion).
+  std::map<std::string, bool> mass_beyond;
+  for (const LinkSpec& l : desc.links) mass_beyond[l.name] = l.has_inertial;
+  for (auto j = desc.joints.rbegin(); j != desc.joints.rend(); ++j)
+    if (mass_beyond[j->child]) mass_beyond[j->parent] = true;
+  const auto massBeyond = [&](const std::string& link) { return mass_beyond.at(link); };
   for (const auto& j : desc.joints) {
     if (j.type == JointType::Fixed) continue;
     if (!massBeyond(j.child))
@@ -407,6 +454,11 @@ HandDescription parseUrdfString(const std::string& xml, const std::string& sourc
 }
 
 HandDescription loadUrdfFile(const std::string& path, const UrdfOptions& options) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw ModelError(path + ": is a folder, expected a URDF file");
+  constexpr std::uintmax_t kMaxUrdfBytes = 64u << 20;  // vendor URDFs are kilobytes to a few megabytes
+  if (const std::uintmax_t bytes = std::filesystem::file_size(path, ec); !ec && bytes > kMaxUrdfBytes)
+    throw ModelError(path + ": " + std::to_string(bytes) + " bytes: a URDF is at most " + std::to_string(kMaxUrdfBytes) + " bytes");
   std::ifstream in(path);
   if (!in) throw ModelError(path + ": cannot open URDF file");
   std::stringstream ss;

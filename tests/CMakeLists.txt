@@ -9,6 +9,7 @@ foreach(src ${HANDSIM_TESTS})
   target_link_libraries(${name} PRIVATE handsim GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE
     HANDSIM_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
+    HANDSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     HANDSIM_CLI="$<TARGET_FILE:handsim_cli>")
   handsim_warnings(${name})
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)

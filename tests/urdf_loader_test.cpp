@@ -161,3 +161,67 @@ TEST(UrdfLoader, MissingFileNamesPath) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent/hand.urdf"), std::string::npos);
   }
 }
+
+// Regression (hostile input): joints that do not form a tree are refused with the joints
+// named, not followed into a stack overflow (a child that is an ancestor, a joint whose
+// parent is its child) or listed twice (a link with two parent joints).
+namespace {
+std::string urdfError(const std::string& corpus_file) {
+  try {
+    loadUrdfFile(std::string(HANDSIM_SOURCE_DIR) + "/tests/fuzz/corpus/urdf/" + corpus_file);
+  } catch (const ModelError& e) {
+    return e.what();
+  }
+  return "";
+}
+}  // namespace
+
+TEST(UrdfLoader, RefusesJointsThatDoNotFormATree) {
+  const std::string loop = urdfError("loop_child_is_ancestor.urdf");
+  EXPECT_NE(loop.find("loop"), std::string::npos) << loop;
+  EXPECT_NE(loop.find("j2"), std::string::npos) << loop;
+  EXPECT_NE(loop.find("j3"), std::string::npos) << loop;
+  const std::string self = urdfError("loop_self.urdf");
+  EXPECT_NE(self.find("joint 'jself'"), std::string::npos) << self;
+  EXPECT_NE(self.find("same link 'l1'"), std::string::npos) << self;
+  const std::string two = urdfError("two_parents.urdf");
+  EXPECT_NE(two.find("link 'b' has two parent joints"), std::string::npos) << two;
+  EXPECT_NE(two.find("'jab'"), std::string::npos) << two;
+  EXPECT_NE(two.find("'jb'"), std::string::npos) << two;
+}
+
+// A chain of 3,000 links loads (no recursion deep enough to overflow), and more links
+// than the loader's bound are refused with the bound in the message.
+TEST(UrdfLoader, LongChainsLoadAndTheLinkCountIsBounded) {
+  auto chain = [](int n) {
+    std::string x = "<robot name=\"c\">";
+    for (int i = 0; i <= n; ++i)
+      x += "<link name=\"l" + std::to_string(i) +
+           "\"><inertial><mass value=\"0.01\"/><inertia ixx=\"1e-6\" ixy=\"0\" ixz=\"0\" iyy=\"1e-6\" iyz=\"0\" izz=\"1e-6\"/></inertial></link>";
+    for (int i = 0; i < n; ++i)
+      x += "<joint name=\"j" + std::to_string(i) + "\" type=\"fixed\"><parent link=\"l" + std::to_string(i) +
+           "\"/><child link=\"l" + std::to_string(i + 1) + "\"/></joint>";
+    return x + "</robot>";
+  };
+  const HandDescription d = parseUrdfString(chain(3000), "chain.urdf");
+  EXPECT_EQ(d.links.size(), 3001u);
+  EXPECT_EQ(d.joints.back().child, "l3000");
+  try {
+    parseUrdfString(chain(5000), "long.urdf");
+    ADD_FAILURE() << "5001 links accepted";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("at most 4096"), std::string::npos) << e.what();
+  }
+}
+
+// A control character in a name (it would break the CSV header and the viewer's JSON).
+TEST(UrdfLoader, RefusesControlCharactersInNames) {
+  const std::string xml = "<robot name=\"r\"><link name=\"base\"/><joint name=\"a&#10;b\" type=\"fixed\"><parent link=\"base\"/>"
+                          "<child link=\"l\"/></joint><link name=\"l\"/></robot>";
+  try {
+    parseUrdfString(xml, "names.urdf");
+    ADD_FAILURE() << "accepted";
+  } catch (const ModelError& e) {
+    EXPECT_NE(std::string(e.what()).find("control character"), std::string::npos) << e.what();
+  }
+}

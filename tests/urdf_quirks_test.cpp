@@ -151,8 +151,7 @@ namespace {
 // link then hung from nothing and was silently dropped (and its memory leaked).
 TEST(UrdfQuirks, JointLoopIsRejectedNamingTheLinkAndJoint) {
   const std::string msg = rejection("joint_loop.urdf");
-  EXPECT_NE(msg.find("link 'link2' is not connected to the root link 'base'"), std::string::npos) << msg;
-  EXPECT_NE(msg.find("'j2'"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("joint 'j2': its parent and child are the same link 'link2'"), std::string::npos) << msg;
 }
 
 }  // namespace

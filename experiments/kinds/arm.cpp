@@ -642,7 +642,7 @@ class ArmKind : public ExperimentKind {
   }
   std::vector<std::string> extraFiles() const override { return {"monitor.json"}; }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string& dir) const override { return "vision_figures.py " + dir; }
+  std::vector<std::string> plotCommand(const std::string& dir) const override { return {"vision_figures.py", dir}; }
 };
 
 }  // namespace

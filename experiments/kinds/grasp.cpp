@@ -90,7 +90,7 @@ Section<GraspConfig> graspSection() {
       .choice("friction", &GraspConfig::friction, "table", {"table", "object"})
       .sub("auto_grasp", &GraspConfig::auto_grasp, a)
       .optSub("grip_force", &GraspConfig::grip_force, gripForceSection())
-      .integer("cone_edges", &GraspConfig::cone_edges, kDefaultConeEdges, 3)
+      .integer("cone_edges", &GraspConfig::cone_edges, kDefaultConeEdges, 3, 256)
       .flag("sample_volume", &GraspConfig::sample_volume, false)
       .num("quality_tolerance", &GraspConfig::quality_tolerance, 0, Check::NonNegative);
   return s;
@@ -508,7 +508,7 @@ class GraspKind : public ExperimentKind {
             "gws_torque_worst.json", "grip_force.json"};
   }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string& dir) const override { return "gws_figures.py " + dir; }
+  std::vector<std::string> plotCommand(const std::string& dir) const override { return {"gws_figures.py", dir}; }
 };
 
 }  // namespace

@@ -62,6 +62,16 @@ struct PipelineRun : ExperimentRun {
   void finish(const SimTK::State* final_state, RunResults& out) override;
 };
 
+// A nested config's model-level checks (names, limits, its own nested configs), its errors
+// under the key that names it.
+void checkNested(const Config& cfg, const std::string& key, const Config& nested) {
+  try {
+    validateExperiment(nested);
+  } catch (const ConfigError& e) {
+    configFail(cfg, key, std::string("cannot use it: ") + e.what());
+  }
+}
+
 std::unique_ptr<PipelineRun> buildRun(const Config& cfg) {
   auto run = std::make_unique<PipelineRun>();
   run->pc = &cfg.ownAs<PipelineConfig>();
@@ -72,6 +82,18 @@ std::unique_ptr<PipelineRun> buildRun(const Config& cfg) {
     configFail(cfg, "pipeline.plan_config", std::string("cannot use it: ") + e.what());
   }
   if (plan.kind != "plan") configFail(cfg, "pipeline.plan_config", plan.source + " is kind '" + plan.kind + "', expected kind plan");
+  // the nested configs are checked whole (the plan's plan.execute too) before the first sample
+  checkNested(cfg, "pipeline.plan_config", plan);
+  if (!run->pc->arm_config.empty()) {
+    Config arm;
+    try {
+      arm = loadConfig(run->pc->arm_config);
+    } catch (const ConfigError& e) {
+      configFail(cfg, "pipeline.arm_config", std::string("cannot use it: ") + e.what());
+    }
+    if (arm.kind != "arm") configFail(cfg, "pipeline.arm_config", arm.source + " is kind '" + arm.kind + "', expected kind arm");
+    checkNested(cfg, "pipeline.arm_config", arm);
+  }
   run->features_O = objectFeatures(plan.objects.at(0), cfg, "pipeline.plan_config");
   run->plant = std::make_unique<HandModel>(*handDescription(plan), modelOptions(plan.hand));
   run->plant->finalize();
@@ -236,7 +258,7 @@ class PipelineKind : public ExperimentKind {
   }
   std::vector<std::string> extraFiles() const override { return {"features.csv", "pose_estimate.json"}; }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string& dir) const override { return "vision_figures.py " + dir; }
+  std::vector<std::string> plotCommand(const std::string& dir) const override { return {"vision_figures.py", dir}; }
 };
 
 }  // namespace

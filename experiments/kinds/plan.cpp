@@ -29,6 +29,9 @@ constexpr double kDeg = M_PI / 180;
 constexpr double kCloseStep_rad = 0.25 * kDeg;
 constexpr double kCloseStep_m = 0.25e-3;
 constexpr double kTouch_m = 0.5e-3;
+// Every annealing step is a row of plan.csv (~100 bytes in memory while the plan runs):
+// the bound keeps a plan's trace within a few GB.
+constexpr long kMaxAnnealSteps = 20000000;
 constexpr double kContact_m = 1e-3;
 // legality: a link's sampled point deeper than this inside the object or another link's box is an
 // interpenetration (0: any depth; the dynamics refuses a pre-grasp with a contact point inside)
@@ -70,7 +73,7 @@ struct PlanConfig : KindConfig {
 
 Section<PlanConfig> planSection() {
   Section<ExecuteConfig> x;
-  x.integer("grasps", &ExecuteConfig::grasps, 0, 0)
+  x.integer("grasps", &ExecuteConfig::grasps, 0, 0, 10000)
       .file("config", &ExecuteConfig::config, false)
       .vec3("pose_error_position_mm", &ExecuteConfig::pose_error_position_m, {0, 0, 0}, kMm)
       .vec3("pose_error_rpy_deg", &ExecuteConfig::pose_error_rpy_rad, {0, 0, 0}, kDeg);
@@ -81,9 +84,9 @@ Section<PlanConfig> planSection() {
       .num("hi", &EigengraspConfig::hi, 1);
   Section<PlanConfig> s;
   s.integer("seed", &PlanConfig::seed, 1, 0)
-      .integer("steps", &PlanConfig::steps, 70000, 0)
-      .integer("restarts", &PlanConfig::restarts, 1, 1)
-      .integer("keep_best", &PlanConfig::keep_best, 20, 1)
+      .integer("steps", &PlanConfig::steps, 70000, 0, kMaxAnnealSteps)
+      .integer("restarts", &PlanConfig::restarts, 1, 1, 1000)
+      .integer("keep_best", &PlanConfig::keep_best, 20, 1, 10000)
       .num("distinct_distance", &PlanConfig::distinct_distance, 0.2, Check::NonNegative)
       .num("T0", &PlanConfig::T0, 10, Check::Positive)
       .num("c", &PlanConfig::c, 0.54, Check::NonNegative)
@@ -93,7 +96,7 @@ Section<PlanConfig> planSection() {
       .num("position_jump_mm", &PlanConfig::position_jump_m, 150, Check::Positive, kMm)
       .list("eigengrasps", &PlanConfig::eigengrasps, e)
       .optNum("mu", &PlanConfig::mu, Check::NonNegative)
-      .integer("cone_edges", &PlanConfig::cone_edges, kDefaultConeEdges, 3)
+      .integer("cone_edges", &PlanConfig::cone_edges, kDefaultConeEdges, 3, 256)
       .choice("energy", &PlanConfig::energy, "potential_quality", {"potential_quality", "contact"})
       .sub("execute", &PlanConfig::execute, x);
   return s;
@@ -294,10 +297,16 @@ void buildSearchSpace(const Config& cfg, PlanRun& run) {
     if (!(e.lo < e.hi)) configFail(cfg, key + ".lo", "must be below hi");
     SimTK::Vector dir(static_cast<int>(names.size()), 0.0);
     for (const auto& [joint, coef] : e.direction) dir[actuatedIndex(cfg, *run.plant, key + ".direction", joint)] = coef;
+    // a zero direction moves nothing: its amplitude would be a search variable with no effect
+    if (!(dir.normRMS() > 0) || !std::isfinite(dir.normRMS()))
+      configFail(cfg, key + ".direction", "must have a finite non-zero coefficient (a zero eigengrasp moves no joint)");
     run.directions.push_back(dir);
     run.space.variables.push_back({e.name + "_amplitude", e.lo, e.hi, 0.25 * (e.hi - e.lo), false});
   }
   if (pc.eigengrasps.empty()) configFail(cfg, "plan.eigengrasps", "give at least one (e.g. a closing direction)");
+  if (static_cast<double>(pc.steps) * static_cast<double>(pc.restarts) > kMaxAnnealSteps)
+    configFail(cfg, "plan.steps", std::to_string(pc.steps) + " steps x " + std::to_string(pc.restarts) + " restarts: at most " +
+                                      std::to_string(kMaxAnnealSteps) + " annealing steps in all (each is a row of the trace)");
 }
 
 // plan.execute: a kind grasp config of the same hand, read and checked before anything runs.
@@ -642,7 +651,7 @@ class PlanKind : public ExperimentKind {
   }
   std::vector<std::string> extraFiles() const override { return {"grasps.csv", "plan.csv"}; }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string& dir) const override { return "plan_figures.py " + dir; }
+  std::vector<std::string> plotCommand(const std::string& dir) const override { return {"plan_figures.py", dir}; }
 };
 
 }  // namespace

@@ -316,7 +316,7 @@ class TeleopKind : public ExperimentKind {
     if (!cfg.hand.coupled) r.fail(root["hand"]["coupled"], "hand.coupled", "kind teleop drives the coupled BarrettHand: must be true");
   }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string& dir) const override { return "teleop_figures.py " + dir; }
+  std::vector<std::string> plotCommand(const std::string& dir) const override { return {"teleop_figures.py", dir}; }
 };
 
 }  // namespace

@@ -42,7 +42,9 @@ struct TendonConfig : KindConfig {
 
 Section<TendonConfig> tendonSection() {
   Section<TensionConfig> t;
-  t.num("from", &TensionConfig::from_N, 0).num("to", &TensionConfig::to_N, 20).num("start_s", &TensionConfig::start_s, 0)
+  // a tendon pulls: its tension is never negative
+  t.num("from", &TensionConfig::from_N, 0, Check::NonNegative).num("to", &TensionConfig::to_N, 20, Check::NonNegative)
+      .num("start_s", &TensionConfig::start_s, 0, Check::NonNegative)
       .num("ramp_s", &TensionConfig::ramp_s, 0.5, Check::NonNegative);
   using C = CylinderConfig;
   Section<C> c;
@@ -377,7 +379,7 @@ class TendonKind : public ExperimentKind {
   }
   std::vector<std::string> extraFiles() const override { return {"tendon_grasp.json"}; }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string&) const override { return ""; }
+  std::vector<std::string> plotCommand(const std::string&) const override { return {}; }
 };
 
 }  // namespace

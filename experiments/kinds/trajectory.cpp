@@ -470,8 +470,8 @@ class TrajectoryKind : public ExperimentKind {
     if (cfg.objects.empty() && !cfg.contacts.empty()) r.fail(root["contacts"], "contacts", "contact points given but no objects");
   }
   std::unique_ptr<ExperimentRun> build(const Config& cfg) const override { return buildRun(cfg); }
-  std::string plotCommand(const std::string& dir) const override {
-    return "paper_figures.py --run " + dir + " --out " + dir;
+  std::vector<std::string> plotCommand(const std::string& dir) const override {
+    return {"paper_figures.py", "--run", dir, "--out", dir};
   }
 };
 
