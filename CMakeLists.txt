@@ -106,7 +106,9 @@ endif()
 # `cmake --install`: the program and the files it reads at run time (model/data_files.h
 # finds them in PREFIX/share/handsim beside PREFIX/bin/handsim, so no source tree is needed).
 include(GNUInstallDirs)
+set_target_properties(handsim_cli PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 install(TARGETS handsim_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/plots FILES_MATCHING PATTERN "*.py")
+install(TARGETS handsim_cvode LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/plots FILES_MATCHING PATTERN "*.py" PATTERN "figures" EXCLUDE)
 install(FILES contact/materials.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/contact)
 install(FILES experiments/view_template.html DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/experiments)

@@ -177,10 +177,12 @@ std::string urdfError(const std::string& corpus_file) {
 }  // namespace
 
 TEST(UrdfLoader, RefusesJointsThatDoNotFormATree) {
-  const std::string loop = urdfError("loop_child_is_ancestor.urdf");
-  EXPECT_NE(loop.find("loop"), std::string::npos) << loop;
-  EXPECT_NE(loop.find("j2"), std::string::npos) << loop;
-  EXPECT_NE(loop.find("j3"), std::string::npos) << loop;
+  // tip -> link1 (link1's ancestor): link1 then has two parents, j1 and j3
+  const std::string back = urdfError("loop_child_is_ancestor.urdf");
+  EXPECT_NE(back.find("link 'link1' has two parent joints, 'j1' and 'j3'"), std::string::npos) << back;
+  // a -> b -> c -> a beside the tree: a loop, its joints named
+  const std::string loop = urdfError("loop_detached_cycle.urdf");
+  EXPECT_NE(loop.find("joints form a loop through link 'a' (joints jca, jbc, jab)"), std::string::npos) << loop;
   const std::string self = urdfError("loop_self.urdf");
   EXPECT_NE(self.find("joint 'jself'"), std::string::npos) << self;
   EXPECT_NE(self.find("same link 'l1'"), std::string::npos) << self;
