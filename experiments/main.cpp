@@ -15,6 +15,7 @@
 #include "experiments/slurm.h"
 #include "experiments/stop_signal.h"
 #include "experiments/sweep_driver.h"
+#include "experiments/terminal_progress.h"
 #include "experiments/csv_writer.h"
 #include "experiments/output_folder.h"
 #include "experiments/view.h"
@@ -71,6 +72,7 @@ int doRun(const Args& a) {
   const std::string out = a.defaultOut();
   handsim::checkRunFolder(out, cfg, a.force);
   handsim::installStopSignalHandlers();
+  handsim::enableTerminalProgress();
   const handsim::RunOutcome oc = handsim::runExperiment(cfg, out);
   std::cout << "run: " << cfg.kind << " " << oc.status << " at t = " << oc.t_end_s << " s"
             << (oc.ok ? "" : " (" + oc.reason + ")") << ", wall " << oc.wall_time_s << " s -> " << out << "\n";

@@ -12,6 +12,7 @@
 #include "experiments/csv_writer.h"
 #include "experiments/experiment.h"
 #include "experiments/stop_signal.h"
+#include "experiments/terminal_progress.h"
 
 namespace fs = std::filesystem;
 using nlohmann::ordered_json;
@@ -288,8 +289,11 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   LastGood last_good;
   std::vector<std::vector<double>> q_samples;  // for integrator.check_accuracy
   SampleFault fault;  // a failed write or a stop signal in onSample: the run is abandoned
+  TerminalProgress progress("run: " + cfg.kind);
+  const double t_final_s = run->finalTime(cfg);
   auto onSample = [&](const SimTK::State& s) {
     fault.checkStop(s.getTime());
+    progress.update(s.getTime(), t_final_s, "s simulated");
     last_good.add(s, model, moving);
     if (cfg.integrator.check_accuracy) {
       q_samples.emplace_back();
@@ -310,6 +314,7 @@ RunOutcome runExperiment(const Config& cfg, const std::string& out_dir, const Ru
   } catch (...) {
     if (!fault.cause) throw;
   }
+  progress.done();
   if (fault.cause) abortRun(dir, csv, cfg, options, fault.cause, fault.t_s);
 
   RunOutcome out;

@@ -15,6 +15,7 @@
 #include "experiments/kinds/common.h"
 #include "experiments/object_config.h"
 #include "experiments/runner.h"
+#include "experiments/terminal_progress.h"
 #include "experiments/stop_signal.h"
 
 using nlohmann::ordered_json;
@@ -531,11 +532,15 @@ std::vector<AnnealedState> annealRestarts(PlanRun& run, CsvTable& trace) {
   ao.distinct_distance = pc.distinct_distance;
   trace.header = {"restart", "step", "temperature", "candidate_energy", "energy", "accepted"};
   std::vector<AnnealedState> pool;
+  TerminalProgress progress("plan: annealing");
+  double evaluations = 0;
+  const double all_steps = static_cast<double>(pc.steps) * static_cast<double>(pc.restarts);
   for (long r = 0; r < pc.restarts; ++r) {
     ao.seed = static_cast<std::uint64_t>(pc.seed + r);
     // a stop signal ends the search at the next evaluation, not after the last restart
-    auto energy = [&run, r](const std::vector<double>& x) {
+    auto energy = [&run, &progress, &evaluations, all_steps, r](const std::vector<double>& x) {
       if (stopSignal()) throwIfStopRequested("in the planner's annealing (restart " + std::to_string(r) + ")");
+      progress.update(++evaluations, all_steps, "energy evaluations (of ~one a step)");
       return run.energyOf(x);
     };
     const AnnealResult res = anneal(run.space, energy, x0, ao);
