@@ -191,6 +191,10 @@ Section<ContactSamplingConfig> contactPointsSection() {
       .num("spacing_mm", &C::spacing_m, 15, Check::Positive, kMm)
       .num("sphere_radius_mm", &C::sphere_radius_m, 1, Check::Positive, kMm)
       .names("faces", &C::faces, {"+z"});
+  // a bound on the number of points: a hand's link faces are centimetres, 0.1 mm makes ~1e4 a face
+  s.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& path, C& c) {
+    if (c.spacing_m < 1e-4) r.fail(n["spacing_mm"], path + ".spacing_mm", "must be >= 0.1 (mm): every point is a contact pair");
+  });
   return s;
 }
 

@@ -11,6 +11,8 @@
 
 #include "experiments/child_process.h"
 #include "experiments/config.h"
+#include "contact/convex_mesh.h"
+#include "experiments/runner.h"
 #include "experiments/sweep_driver.h"
 #include "tests/experiments_test_util.h"
 
@@ -256,4 +258,42 @@ TEST(HostileInput, CommandLineErrorsExitOneWithAHint) {
   EXPECT_EQ(nan.status, 1);
   EXPECT_NE(nan.out.find("finite"), std::string::npos) << nan.out;
   EXPECT_EQ(cli({"--help"}).status, 0);
+}
+
+// 9 (the rest). Values that were accepted and are refused now, naming the key or line:
+// a negative tendon tension, a zero eigengrasp direction, an OBJ group with fewer than 4
+// vertices, and a contact-point spacing that would make billions of pairs.
+TEST(HostileInput, ImpossibleValuesAreRefused) {
+  const std::string configs = std::string(HANDSIM_SOURCE_DIR) + "/experiments/configs/";
+  auto refusal = [&](const std::string& file, const std::string& from, const std::string& to, bool validate) {
+    std::string y = slurp(configs + file);
+    const size_t at = y.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    if (at != std::string::npos) y.replace(at, from.size(), to);
+    try {
+      const Config c = parseConfig(YAML::Load(y), configs + file);  // as if read from there: its relative paths
+      if (validate) validateExperiment(c);
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string tension = refusal("jamia_envelope_grasp.yaml", "{from: 0, to: 20", "{from: 0, to: -20", false);
+  EXPECT_NE(tension.find("tendon.tension_N.to"), std::string::npos) << tension;
+  const std::string zero = refusal("barrett_plan_mug.yaml", "direction: {f1_spread: 1}", "direction: {f1_spread: 0}", true);
+  EXPECT_NE(zero.find("plan.eigengrasps.0.direction"), std::string::npos) << zero;
+  EXPECT_NE(zero.find("non-zero"), std::string::npos) << zero;
+  const std::string dir = freshDir("values");
+  const std::string obj = writeText(dir + "/g.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\no tet\nf 1 2 3\nf 1 2 4\nf 1 3 4\nf 2 3 4\n"
+                                                    "o speck\nf 1 1 1\n");
+  try {
+    readObjGroups(obj, 1.0);
+    ADD_FAILURE() << "a one-vertex group accepted";
+  } catch (const std::exception& e) {
+    EXPECT_NE(std::string(e.what()).find("g.obj:10"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("group 'speck' has 1 vertices"), std::string::npos) << e.what();
+  }
+  const std::string spacing = refusal("barrett_grasp_cylinder.yaml", "spacing_mm: ", "spacing_mm: 1.0e-9 #", false);
+  EXPECT_NE(spacing.find("spacing_mm"), std::string::npos) << spacing;
+  EXPECT_NE(spacing.find(">= 0.1"), std::string::npos) << spacing;
 }
