@@ -62,38 +62,29 @@ struct PipelineRun : ExperimentRun {
   void finish(const SimTK::State* final_state, RunResults& out) override;
 };
 
-// A nested config's model-level checks (names, limits, its own nested configs), its errors
-// under the key that names it.
-void checkNested(const Config& cfg, const std::string& key, const Config& nested) {
-  try {
-    validateExperiment(nested);
-  } catch (const ConfigError& e) {
-    configFail(cfg, key, std::string("cannot use it: ") + e.what());
-  }
+// A nested config (`key`, of kind `kind`), read and checked whole before the first sample:
+// its schema, its model-level checks (names, limits) and its own nested configs, its
+// errors under the key that names it.
+Config loadNested(const Config& cfg, const std::string& key, const std::string& path, const std::string& kind) {
+  auto underKey = [&](auto&& step) {
+    try {
+      step();
+    } catch (const ConfigError& e) {
+      configFail(cfg, key, std::string("cannot use it: ") + e.what());
+    }
+  };
+  Config nested;
+  underKey([&] { nested = loadConfig(path); });
+  if (nested.kind != kind) configFail(cfg, key, nested.source + " is kind '" + nested.kind + "', expected kind " + kind);
+  underKey([&] { validateExperiment(nested); });
+  return nested;
 }
 
 std::unique_ptr<PipelineRun> buildRun(const Config& cfg) {
   auto run = std::make_unique<PipelineRun>();
   run->pc = &cfg.ownAs<PipelineConfig>();
-  Config& plan = run->plan;
-  try {
-    plan = loadConfig(run->pc->plan_config);
-  } catch (const ConfigError& e) {
-    configFail(cfg, "pipeline.plan_config", std::string("cannot use it: ") + e.what());
-  }
-  if (plan.kind != "plan") configFail(cfg, "pipeline.plan_config", plan.source + " is kind '" + plan.kind + "', expected kind plan");
-  // the nested configs are checked whole (the plan's plan.execute too) before the first sample
-  checkNested(cfg, "pipeline.plan_config", plan);
-  if (!run->pc->arm_config.empty()) {
-    Config arm;
-    try {
-      arm = loadConfig(run->pc->arm_config);
-    } catch (const ConfigError& e) {
-      configFail(cfg, "pipeline.arm_config", std::string("cannot use it: ") + e.what());
-    }
-    if (arm.kind != "arm") configFail(cfg, "pipeline.arm_config", arm.source + " is kind '" + arm.kind + "', expected kind arm");
-    checkNested(cfg, "pipeline.arm_config", arm);
-  }
+  const Config& plan = run->plan = loadNested(cfg, "pipeline.plan_config", run->pc->plan_config, "plan");
+  if (!run->pc->arm_config.empty()) loadNested(cfg, "pipeline.arm_config", run->pc->arm_config, "arm");
   run->features_O = objectFeatures(plan.objects.at(0), cfg, "pipeline.plan_config");
   run->plant = std::make_unique<HandModel>(*handDescription(plan), modelOptions(plan.hand));
   run->plant->finalize();
