@@ -1,5 +1,7 @@
 #include "contact/contact_force.h"
 
+#include "contact/broad_phase.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -14,9 +16,19 @@ struct ResolvedPoint {
   SimTK::Vec3 p_BC;  ///< sphere centre (station) in the body frame
 };
 
+// The contact points of one body, bounded by one sphere: |p_C − p_B| + r_C <= radius_m.
+struct PointGroup {
+  SimTK::MobilizedBodyIndex mobod;
+  SimTK::Vec3 p_B{0};   ///< centre, body frame
+  double radius_m = 0;
+};
+
 struct ContactModel::Data {
   const HandModel* model = nullptr;
   std::vector<PlacedObject> objects;
+  std::vector<ObjectBound> bounds;        ///< per object (contact/broad_phase.h)
+  std::vector<PointGroup> groups;         ///< the points' bodies
+  std::vector<int> group_of_point;        ///< per point: its group
   std::vector<ContactPointSpec> point_specs;
   std::vector<ResolvedPoint> points;
   ContactOptions options;
@@ -37,12 +49,15 @@ struct PairGeometry {
   SimTK::Vec3 p_WContact{0};
 };
 
+// Objects are indexed in Data::objects order; a pair (point i, object k) is i·K + k.
 PairGeometry pairGeometry(const ContactModel::Data& d, const SimTK::State& state, const ResolvedPoint& pt,
                           const PlacedObject& obj) {
   const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
   const SimTK::Vec3 p_WC = matter.getMobilizedBody(pt.mobod).findStationLocationInGround(state, pt.p_BC);
   const SimTK::Transform X_WO = matter.getMobilizedBody(obj.mobod).getBodyTransform(state) * obj.X_BO;
-  const SurfaceQuery q = surfaceQuery(obj.spec, ~X_WO * p_WC);
+  const size_t k = static_cast<size_t>(&obj - d.objects.data());
+  const SurfaceQuery q = d.options.broad_phase ? surfaceQueryPruned(obj.spec, d.bounds[k], ~X_WO * p_WC)
+                                               : surfaceQuery(obj.spec, ~X_WO * p_WC);
   PairGeometry g;
   // d = sd(centre) - r
   g.signed_distance_m = q.signed_distance_m - pt.spec.radius_m;
@@ -50,6 +65,30 @@ PairGeometry pairGeometry(const ContactModel::Data& d, const SimTK::State& state
   // deepest point of the hand sphere: C - r n
   g.p_WContact = p_WC - pt.spec.radius_m * SimTK::Vec3(g.n_W);
   return g;
+}
+
+// Per (group, object), a lower bound of every pair's signed distance (sphere surface to
+// object) in the group: s(p_C) − r_C >= lb(p_B) − radius (κ <= 1); −∞ without a bound or
+// with the broad phase off. Index g·K + k.
+std::vector<double> groupLowerBounds(const ContactModel::Data& d, const SimTK::State& state) {
+  const size_t K = d.objects.size();
+  std::vector<double> lb(d.groups.size() * K, -INFINITY);
+  if (!d.options.broad_phase) return lb;
+  const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
+  for (size_t g = 0; g < d.groups.size(); ++g) {
+    const SimTK::Vec3 p_W = matter.getMobilizedBody(d.groups[g].mobod).findStationLocationInGround(state, d.groups[g].p_B);
+    for (size_t k = 0; k < K; ++k) {
+      const PlacedObject& obj = d.objects[k];
+      const SimTK::Transform X_WO = matter.getMobilizedBody(obj.mobod).getBodyTransform(state) * obj.X_BO;
+      lb[g * K + k] = lowerBound(d.bounds[k].whole, ~X_WO * p_W) - d.groups[g].radius_m;
+    }
+  }
+  return lb;
+}
+
+// The lower bound of pair (point i, object k).
+double pairLowerBound(const ContactModel::Data& d, const std::vector<double>& lb, size_t point, size_t k) {
+  return lb[static_cast<size_t>(d.group_of_point[point]) * d.objects.size() + k];
 }
 
 struct PairForce {
@@ -113,9 +152,17 @@ std::pair<double, double> applyPairForces(const ContactModel::Data& d, const Sim
   const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
   double power = 0, pull_N = 0;
   const ModeVector& mode = modes(d, state);
+  const std::vector<double> lb = groupLowerBounds(d, state);
   int pair = 0;
-  for (const ResolvedPoint& pt : d.points) {
-    for (const PlacedObject& obj : d.objects) {
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    const ResolvedPoint& pt = d.points[i];
+    for (size_t k = 0; k < d.objects.size(); ++k) {
+      const PlacedObject& obj = d.objects[k];
+      // a pair apart by its bound has no force (unless latched on): skip it
+      if (mode[pair] != kOn && pairLowerBound(d, lb, i, k) > 0) {
+        ++pair;
+        continue;
+      }
       const PairForce f = pairForce(d, state, pt, obj, mode[pair++]);
       power += f.dissipated_power_W;
       pull_N += std::min(f.Fn, 0.0);
@@ -150,10 +197,13 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override {
     const ContactModel::Data& d = *data_;
     double energy = 0;
-    for (const ResolvedPoint& pt : d.points)
-      for (const PlacedObject& obj : d.objects)
-        energy += elasticEnergy(d.options.law, obj.spec.material.stiffness_N_per_m,
-                                -pairGeometry(d, state, pt, obj).signed_distance_m);
+    const std::vector<double> lb = groupLowerBounds(d, state);
+    for (size_t i = 0; i < d.points.size(); ++i)
+      for (size_t k = 0; k < d.objects.size(); ++k)
+        // apart by its bound: no elastic energy
+        if (!(pairLowerBound(d, lb, i, k) > 0))
+          energy += elasticEnergy(d.options.law, d.objects[k].spec.material.stiffness_N_per_m,
+                                  -pairGeometry(d, state, d.points[i], d.objects[k]).signed_distance_m);
     return energy;
   }
 
@@ -172,6 +222,35 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   std::shared_ptr<const ContactModel::Data> data_;
   const SimTK::GeneralForceSubsystem& forces_;
 };
+
+}  // namespace
+
+namespace {
+
+// The points' bodies as groups: centre the mean of their stations, radius the farthest
+// sphere surface from it.
+void groupPoints(ContactModel::Data& d) {
+  std::vector<std::vector<size_t>> members;
+  for (size_t i = 0; i < d.points.size(); ++i) {
+    size_t g = 0;
+    while (g < d.groups.size() && d.groups[g].mobod != d.points[i].mobod) ++g;
+    if (g == d.groups.size()) {
+      d.groups.push_back({d.points[i].mobod, SimTK::Vec3(0), 0});
+      members.emplace_back();
+    }
+    members[g].push_back(i);
+    d.group_of_point.push_back(static_cast<int>(g));
+  }
+  for (size_t g = 0; g < d.groups.size(); ++g) {
+    SimTK::Vec3 c(0);
+    for (size_t i : members[g]) c += d.points[i].p_BC;
+    c /= static_cast<double>(members[g].size());
+    double r = 0;
+    for (size_t i : members[g]) r = std::max(r, (d.points[i].p_BC - c).norm() + d.points[i].spec.radius_m);
+    d.groups[g].p_B = c;
+    d.groups[g].radius_m = r * (1 + 1e-9) + 1e-12;  // rounded up: a bound
+  }
+}
 
 }  // namespace
 
@@ -217,6 +296,8 @@ ContactModel::ContactModel(HandModel& model, const std::vector<ContactObjectSpec
     data_->point_specs.push_back(p);
   }
   for (const ContactObjectSpec& o : objects) data_->objects.push_back(placeObject(model, o));
+  for (const ContactObjectSpec& o : objects) data_->bounds.push_back(objectBound(o));
+  groupPoints(*data_);
   SimTK::Force::Custom(model.forces(), new ContactForceImpl(data_, model.forces()));
 }
 
@@ -264,9 +345,13 @@ std::vector<double> ContactModel::normalForces(const SimTK::State& state) const 
   std::vector<double> out;
   out.reserve(numPairs());
   const ModeVector& mode = modes(*data_, state);
+  const std::vector<double> lb = groupLowerBounds(*data_, state);
   int pair = 0;
-  for (const ResolvedPoint& pt : data_->points)
-    for (const PlacedObject& obj : data_->objects) out.push_back(pairForce(*data_, state, pt, obj, mode[pair++]).Fn);
+  for (size_t i = 0; i < data_->points.size(); ++i)
+    for (size_t k = 0; k < data_->objects.size(); ++k, ++pair)
+      out.push_back(mode[pair] != kOn && pairLowerBound(*data_, lb, i, k) > 0
+                        ? 0.0
+                        : pairForce(*data_, state, data_->points[i], data_->objects[k], mode[pair]).Fn);
   return out;
 }
 
@@ -313,21 +398,36 @@ double ContactModel::elasticEnergy(const SimTK::State& state) const {
   return energy;
 }
 
+namespace {
+
+// Pairs farther apart than this by their bound report the bound as their switching
+// function (positive, so no root), the others their signed distance: a pair cannot go from
+// beyond the margin to contact within one integrator step at a hand's speeds, so every
+// root's bracket holds exact values at both ends, as without the broad phase.
+constexpr double kEventExactMargin_m = 0.01;
+
+// g_i: every pair's signed distance, or its bound when apart by more than the margin.
+void eventValues(const ContactModel::Data& d, const SimTK::State& state, double* g) {
+  const std::vector<double> lb = groupLowerBounds(d, state);
+  int pair = 0;
+  for (size_t i = 0; i < d.points.size(); ++i)
+    for (size_t k = 0; k < d.objects.size(); ++k, ++pair) {
+      const double bound = pairLowerBound(d, lb, i, k);
+      g[pair] = bound > kEventExactMargin_m ? bound : pairGeometry(d, state, d.points[i], d.objects[k]).signed_distance_m;
+    }
+}
+
+}  // namespace
+
 EventFunctions ContactModel::eventFunctions() const {
   EventFunctions ev;
   ev.count = numPairs();
   std::shared_ptr<const Data> data = data_;
-  ev.eval = [data](const SimTK::State& state, double* g) {
-    int i = 0;
-    for (const ResolvedPoint& pt : data->points)
-      for (const PlacedObject& obj : data->objects) g[i++] = pairGeometry(*data, state, pt, obj).signed_distance_m;
-  };
+  ev.eval = [data](const SimTK::State& state, double* g) { eventValues(*data, state, g); };
   // latch λ from the sign of δ
   ev.on_start = [data](SimTK::State& state) {
     std::vector<double> g(data->points.size() * data->objects.size());
-    int i = 0;
-    for (const ResolvedPoint& pt : data->points)
-      for (const PlacedObject& obj : data->objects) g[i++] = pairGeometry(*data, state, pt, obj).signed_distance_m;
+    eventValues(*data, state, g.data());
     ModeVector& mode = updModes(*data, state);
     for (size_t k = 0; k < g.size(); ++k) mode[k] = g[k] < 0 ? kOn : kOff;
   };

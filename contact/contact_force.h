@@ -43,6 +43,9 @@ struct ContactOptions {
   double initial_penetration_tolerance_m = 0;
   /// Integrate the dissipated contact energy as a Simbody z variable (J).
   bool track_dissipated_energy = true;
+  /// Skip the pairs whose bound proves them apart and evaluate only a union's parts that
+  /// can be nearest (contact/broad_phase.h): the same forces; false is the brute force.
+  bool broad_phase = true;
 };
 
 /// One point-object pair at one instant.

@@ -295,6 +295,8 @@ double partVolume(const ContactObjectPart& part) {
   throw std::invalid_argument(std::string("partVolume: not a convex solid (shape ") + objectShapeName(part.shape) + ")");
 }
 
+SurfaceQuery partSurfaceQuery(const ContactObjectPart& part, const SimTK::Vec3& p_P) { return solidQuery(part, p_P); }
+
 SurfaceQuery surfaceQuery(const ContactObjectSpec& spec, const SimTK::Vec3& p_O) {
   switch (spec.shape) {
     case ObjectShape::HalfSpace: {

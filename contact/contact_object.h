@@ -109,6 +109,11 @@ struct SurfaceQuery {
 /// face is on the union's surface (not buried in another part).
 SurfaceQuery surfaceQuery(const ContactObjectSpec& spec, const SimTK::Vec3& p_O);
 
+/// One union part's signed distance and normal in its own frame P (p_P = X_PO p_O): the
+/// term s_K of the union's min. Throws std::invalid_argument for a part that is not a
+/// convex solid.
+SurfaceQuery partSurfaceQuery(const ContactObjectPart& part, const SimTK::Vec3& p_P);
+
 /// Uniform-solid mass properties of a (free) object about its origin O (kg, m,
 /// kg m²): centre of mass objectCenterOfMass(spec), inertia about O.
 /// Union: part K gets m_K = m V_K / Σ V (partVolume; a volume shared by two

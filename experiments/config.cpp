@@ -205,7 +205,8 @@ Section<ContactModelConfig> contactModelSection() {
       .num("hc_exponent", &M::hc_exponent, 1.5, Check::Positive)
       .num("hc_c_s_per_m", &M::hc_c_s_per_m, 0, Check::NonNegative)
       .flag("friction", &M::friction, true)
-      .num("transition_velocity_m_per_s", &M::transition_velocity_m_per_s, 1e-3, Check::Positive);
+      .num("transition_velocity_m_per_s", &M::transition_velocity_m_per_s, 1e-3, Check::Positive)
+      .flag("broad_phase", &M::broad_phase, true);
   return s;
 }
 

@@ -109,6 +109,7 @@ struct ContactModelConfig {
   double hc_c_s_per_m = 0;          ///< Hunt-Crossley c
   bool friction = true;
   double transition_velocity_m_per_s = 1e-3;  ///< regularised Coulomb
+  bool broad_phase = true;          ///< cull pairs proved apart (false: brute force, for comparison)
 };
 
 /// An explicit contact point (or sphere) on a link (`contacts:` list).

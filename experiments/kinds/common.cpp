@@ -56,6 +56,7 @@ ContactOptions contactOptions(const ContactModelConfig& m) {
   co.law.hc_dissipation_s_per_m = m.hc_c_s_per_m;
   co.friction = m.friction;
   co.friction_transition_velocity_m_per_s = m.transition_velocity_m_per_s;
+  co.broad_phase = m.broad_phase;
   return co;
 }
 
