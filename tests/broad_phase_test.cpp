@@ -100,6 +100,34 @@ TEST(BroadPhase, PrunedUnionQueryIsTheBruteForceBitForBit) {
   EXPECT_EQ(surfaceQueryPruned(box, objectBound(box), p).signed_distance_m, surfaceQuery(box, p).signed_distance_m);
 }
 
+// The grouped plane-distance query returns meshPlaneDistance's value and plane, bit for
+// bit, on random hulls (8..60 points, up to ~100 facets) and the repo's meshes.
+TEST(BroadPhase, GroupedPlaneDistanceIsTheFullScanBitForBit) {
+  std::mt19937_64 rng(5);
+  std::vector<std::shared_ptr<const ConvexMesh>> hulls;
+  for (int k = 0; k < 60; ++k) hulls.push_back(randomHull(rng, randomPoint(rng, 0.02), 0.03));
+  for (const char* f : {"/experiments/data/meshes/flask.obj"})
+    for (const ObjGroup& g : readObjGroups(std::string(HANDSIM_SOURCE_DIR) + f, 1e-3))
+      hulls.push_back(std::make_shared<const ConvexMesh>(convexHullOf(g.vertices, g.name)));
+  double evaluated_far = 0, facets_far = 0;
+  for (const auto& h : hulls) {
+    const FacetClusters fc = facetClusters(*h);
+    size_t members = 0;
+    for (const FacetCluster& g : fc.clusters) members += g.facets.size();
+    ASSERT_EQ(members, h->normals_O.size());
+    for (int i = 0; i < 300; ++i) {
+      const SimTK::Vec3 p = h->centroid_O + randomPoint(rng, i % 3 == 0 ? 0.3 : 0.04);
+      int plane_brute = -1, plane_fast = -2, evaluated = 0;
+      const double brute = meshPlaneDistance(*h, p, &plane_brute), fast = meshPlaneDistancePruned(*h, fc, p, &plane_fast, &evaluated);
+      ASSERT_EQ(brute, fast) << p;
+      ASSERT_EQ(plane_brute, plane_fast) << p;
+      if (i % 3 == 0) evaluated_far += evaluated, facets_far += static_cast<double>(h->normals_O.size());
+    }
+  }
+  // sub-linear where it matters (points a few hull sizes away): well under half the planes
+  EXPECT_LT(evaluated_far, 0.5 * facets_far) << evaluated_far / facets_far;
+}
+
 namespace {
 
 // Every number of two CSV files agrees to `tol` (relative to max(1, |x|)); the headers match.
