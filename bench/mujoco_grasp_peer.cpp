@@ -240,15 +240,42 @@ std::string graspMjcf(const handsim::Config& cfg, const handsim::HandDescription
     return inner;
   };
   const auto& o = cfg.objects.at(0);
-  if (o.shape != "cylinder" && o.shape != "box" && o.shape != "sphere") throw std::runtime_error("objects.0: cylinder, box or sphere only");
   if (!o.fixed) throw std::runtime_error("objects.0: a fixed object only");
   const handsim::ContactObjectSpec os = handsim::toContactObjectSpec(o);
-  std::string obj = "<geom name='object' type='" + o.shape + "' pos='" + vec3(os.X_WO.p()) + "' quat='" + quat(os.X_WO.R()) +
-                    "' size='";
-  if (o.shape == "cylinder") obj += num(os.radius_m) + " " + num(os.cylinder_half_length_m);
-  else if (o.shape == "sphere") obj += num(os.radius_m);
-  else obj += vec3(os.box_half_extents_m);
-  obj += "' contype='1' conaffinity='0' priority='0'/>";
+  std::string obj, assets;
+  // a convex hull as an inline mesh asset (MuJoCo collides with its convex hull, as handsim)
+  auto meshGeom = [&](const std::string& name, const handsim::ConvexMesh& mesh, const SimTK::Transform& X_WP) {
+    std::string v;
+    for (const SimTK::Vec3& p : mesh.vertices_O) v += (v.empty() ? "" : " ") + vec3(p);
+    assets += "<mesh name='" + name + "' vertex='" + v + "'/>";
+    obj += "<geom name='" + name + "' type='mesh' mesh='" + name + "' pos='" + vec3(X_WP.p()) + "' quat='" + quat(X_WP.R()) +
+           "' contype='1' conaffinity='0' priority='0'/>";
+  };
+  if (os.shape == handsim::ObjectShape::Union) {
+    // a convex decomposition: one mesh geom per part (box parts as boxes)
+    for (size_t k = 0; k < os.parts.size(); ++k) {
+      const handsim::ContactObjectPart& part = os.parts[k];
+      const SimTK::Transform X_WP = os.X_WO * part.X_OP;
+      if (part.shape == handsim::ObjectShape::ConvexMesh) {
+        meshGeom("object_" + std::to_string(k), *part.mesh, X_WP);
+      } else if (part.shape == handsim::ObjectShape::Box) {
+        obj += "<geom name='object_" + std::to_string(k) + "' type='box' pos='" + vec3(X_WP.p()) + "' quat='" + quat(X_WP.R()) +
+               "' size='" + vec3(part.box_half_extents_m) + "' contype='1' conaffinity='0' priority='0'/>";
+      } else {
+        throw std::runtime_error("objects.0: union parts: mesh or box only in this peer");
+      }
+    }
+  } else if (os.shape == handsim::ObjectShape::ConvexMesh) {
+    meshGeom("object", *os.mesh, os.X_WO);
+  } else {
+    if (o.shape != "cylinder" && o.shape != "box" && o.shape != "sphere")
+      throw std::runtime_error("objects.0: cylinder, box, sphere, mesh or union only");
+    obj = "<geom name='object' type='" + o.shape + "' pos='" + vec3(os.X_WO.p()) + "' quat='" + quat(os.X_WO.R()) + "' size='";
+    if (o.shape == "cylinder") obj += num(os.radius_m) + " " + num(os.cylinder_half_length_m);
+    else if (o.shape == "sphere") obj += num(os.radius_m);
+    else obj += vec3(os.box_half_extents_m);
+    obj += "' contype='1' conaffinity='0' priority='0'/>";
+  }
   std::string eq;
   for (const auto& j : model.joints()) {
     if (!j.coupled) continue;
@@ -263,7 +290,7 @@ std::string graspMjcf(const handsim::Config& cfg, const handsim::HandDescription
          "<option timestep='" + num(dt) + "' integrator='Euler' cone='elliptic' gravity='" + vec3(g) + "'/>"
          "<default><default class='contact'><geom type='sphere' contype='0' conaffinity='1' condim='3' priority='1' "
          "friction='" + num(sc.mu) + " 0 0' margin='0'/></default></default>"
-         "<worldbody>" + obj + "<body name='" + desc.root_link + "' pos='" + vec3(mo.X_WRoot.p()) + "' quat='" +
+         "<asset>" + assets + "</asset><worldbody>" + obj + "<body name='" + desc.root_link + "' pos='" + vec3(mo.X_WRoot.p()) + "' quat='" +
          quat(mo.X_WRoot.R()) + "'>" + bodyOf(desc.root_link) + "</body></worldbody><equality>" + eq +
          "</equality></mujoco>";
 }

@@ -1,11 +1,5 @@
 #include "contact/broad_phase.h"
 
-#include <libqhullcpp/Qhull.h>
-#include <libqhullcpp/QhullError.h>
-#include <libqhullcpp/QhullFacet.h>
-#include <libqhullcpp/QhullFacetList.h>
-#include <libqhullcpp/QhullHyperplane.h>
-
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -15,57 +9,63 @@ namespace handsim {
 
 namespace {
 
-// κ = min over unit u of max_i n_i·u: the distance from 0 to the boundary of the hull of
-// the normals (the support function's minimum over the sphere is the inradius about 0).
-double normalCoverKappa(const ConvexMesh& mesh) {
-  std::vector<double> coords;
-  for (const SimTK::UnitVec3& n : mesh.normals_O) coords.insert(coords.end(), {n[0], n[1], n[2]});
-  std::ostringstream messages;
-  double kappa = INFINITY;
-  try {
-    orgQhull::Qhull qhull;
-    qhull.setErrorStream(&messages);
-    qhull.setOutputStream(&messages);
-    qhull.runQhull("", 3, static_cast<int>(mesh.normals_O.size()), coords.data(), "");
-    // Qhull: a·x + offset <= 0 inside, |a| = 1: the distance from 0 is −offset
-    for (const orgQhull::QhullFacet& f : qhull.facetList()) kappa = std::min(kappa, -f.hyperplane().offset());
-  } catch (const orgQhull::QhullError& e) {
-    throw std::invalid_argument(mesh.source + ": the hull's normals: " + e.what());
-  }
-  if (!(kappa > 0)) throw std::invalid_argument(mesh.source + ": the hull's facet normals do not enclose the origin");
-  return std::min(kappa, 1.0);
+// The 14 directions: ±axes and the 8 diagonals.
+std::vector<SimTK::Vec3> fourteenDirections() {
+  std::vector<SimTK::Vec3> dirs;
+  for (int a = 0; a < 3; ++a)
+    for (double sign : {1.0, -1.0}) {
+      SimTK::Vec3 e(0);
+      e[a] = sign;
+      dirs.push_back(e);
+    }
+  for (double x : {1.0, -1.0})
+    for (double y : {1.0, -1.0})
+      for (double z : {1.0, -1.0}) dirs.push_back(SimTK::Vec3(x, y, z) / std::sqrt(3.0));
+  return dirs;
 }
 
-// The bound of one convex solid in its own frame P.
+// The bounding planes of one convex solid in its own frame P.
 template <class G>
 SolidBound solidBound(const G& g) {
   SolidBound b;
+  auto plane = [&b](const SimTK::Vec3& n, double d) {
+    b.n_O.push_back(n);
+    b.d_m.push_back(d);
+  };
   switch (g.shape) {
+    case ObjectShape::HalfSpace:
+      plane(SimTK::Vec3(0, 0, 1), 0);
+      break;
     case ObjectShape::Sphere:
-      b.kappa = 1;
-      b.rho_m = g.radius_m;
+      for (const SimTK::Vec3& u : fourteenDirections()) plane(u, g.radius_m);
       break;
-    case ObjectShape::Box: {
-      const SimTK::Vec3& h = g.box_half_extents_m;
-      b.kappa = 1 / std::sqrt(3.0);
-      b.rho_m = std::max({h[0], h[1], h[2]});
+    case ObjectShape::Box:
+      for (int a = 0; a < 3; ++a)
+        for (double sign : {1.0, -1.0}) {
+          SimTK::Vec3 e(0);
+          e[a] = sign;
+          plane(e, g.box_half_extents_m[a]);
+        }
       break;
-    }
     case ObjectShape::Cylinder:
-      b.kappa = 1 / std::sqrt(2.0);
-      b.rho_m = std::max(g.radius_m, g.cylinder_half_length_m);
+      for (int k = 0; k < 8; ++k) plane(SimTK::Vec3(std::cos(k * M_PI / 4), std::sin(k * M_PI / 4), 0), g.radius_m);
+      plane(SimTK::Vec3(0, 0, 1), g.cylinder_half_length_m);
+      plane(SimTK::Vec3(0, 0, -1), g.cylinder_half_length_m);
       break;
     case ObjectShape::ConvexMesh: {
+      // per direction, the facet whose normal faces it most (each facet once)
       const ConvexMesh& m = *g.mesh;
-      b.c_O = m.centroid_O;
-      b.kappa = normalCoverKappa(m);
-      b.rho_m = 0;
-      // ρ = max_i (d_i − n_i·c)
-      for (size_t i = 0; i < m.normals_O.size(); ++i)
-        b.rho_m = std::max(b.rho_m, m.offsets_m[i] - SimTK::dot(m.normals_O[i], m.centroid_O));
+      std::vector<size_t> chosen;
+      for (const SimTK::Vec3& u : fourteenDirections()) {
+        size_t best = 0;
+        for (size_t i = 1; i < m.normals_O.size(); ++i)
+          if (SimTK::dot(m.normals_O[i], u) > SimTK::dot(m.normals_O[best], u)) best = i;
+        if (std::find(chosen.begin(), chosen.end(), best) == chosen.end()) chosen.push_back(best);
+      }
+      for (size_t i : chosen) plane(SimTK::Vec3(m.normals_O[i]), m.offsets_m[i]);
       break;
     }
-    default: break;  // half-space: unbounded
+    default: break;  // a union is bounded by its parts
   }
   return b;
 }
@@ -87,16 +87,7 @@ SurfaceQuery solidQueryPruned(const G& g, const FacetClusters& clusters, const S
 FacetClusters facetClusters(const ConvexMesh& mesh) {
   FacetClusters out;
   out.c_O = mesh.centroid_O;
-  std::vector<SimTK::Vec3> seeds;
-  for (int a = 0; a < 3; ++a)
-    for (double sign : {1.0, -1.0}) {
-      SimTK::Vec3 e(0);
-      e[a] = sign;
-      seeds.push_back(e);
-    }
-  for (double x : {1.0, -1.0})
-    for (double y : {1.0, -1.0})
-      for (double z : {1.0, -1.0}) seeds.push_back(SimTK::Vec3(x, y, z) / std::sqrt(3.0));
+  const std::vector<SimTK::Vec3> seeds = fourteenDirections();
   std::vector<FacetCluster> groups(seeds.size());
   for (size_t i = 0; i < mesh.normals_O.size(); ++i) {
     size_t best = 0;
@@ -173,34 +164,35 @@ ObjectBound objectBound(const ContactObjectSpec& spec) {
     if (spec.shape == ObjectShape::ConvexMesh) out.mesh_clusters = facetClusters(*spec.mesh);
     return out;
   }
-  // parts in O: c_K = X_OP c_P (a rigid motion keeps |p − c|)
-  SimTK::Vec3 mean(0);
+  // parts' planes in O: n_O = R_OP n_P, d_O = d_P + n_O·p_OP
   for (const ContactObjectPart& part : spec.parts) {
     SolidBound b = solidBound(part);
-    b.c_O = part.X_OP * b.c_O;
+    for (size_t j = 0; j < b.n_O.size(); ++j) {
+      b.n_O[j] = part.X_OP.R() * b.n_O[j];
+      b.d_m[j] += SimTK::dot(b.n_O[j], part.X_OP.p());
+    }
     out.parts.push_back(b);
     out.part_clusters.push_back(part.shape == ObjectShape::ConvexMesh ? facetClusters(*part.mesh) : FacetClusters{});
-    mean += b.c_O;
-  }
-  // the whole: κ_min |p − c_O| − max_K (κ_K |c_K − c_O| + ρ_K)
-  out.whole.c_O = mean / static_cast<double>(std::max<size_t>(1, out.parts.size()));
-  out.whole.kappa = 1;
-  out.whole.rho_m = 0;
-  for (const SolidBound& b : out.parts) {
-    out.whole.kappa = std::min(out.whole.kappa, b.kappa);
-    out.whole.rho_m = std::max(out.whole.rho_m, b.kappa * (b.c_O - out.whole.c_O).norm() + b.rho_m);
   }
   return out;
 }
 
 double lowerBound(const SolidBound& b, const SimTK::Vec3& p_O) {
-  if (!(b.kappa > 0)) return -INFINITY;
-  // κ |p − c| − ρ, each term rounded toward the bound
-  constexpr double kSlack = 1e-9;
-  return b.kappa * (1 - kSlack) * (p_O - b.c_O).norm() - b.rho_m * (1 + kSlack) - kSlack * 1e-3;
+  double s = -INFINITY;
+  for (size_t j = 0; j < b.n_O.size(); ++j) s = std::max(s, SimTK::dot(b.n_O[j], p_O) - b.d_m[j]);
+  // lowered by more than the rounding of the planes' values (and of the transformed planes)
+  return s - 1e-12 - 1e-12 * p_O.norm();
 }
 
-SurfaceQuery surfaceQueryPruned(const ContactObjectSpec& spec, const ObjectBound& bound, const SimTK::Vec3& p_O) {
+double objectLowerBound(const ObjectBound& bound, const SimTK::Vec3& p_O) {
+  if (bound.parts.empty()) return lowerBound(bound.whole, p_O);
+  double lb = INFINITY;
+  for (const SolidBound& b : bound.parts) lb = std::min(lb, lowerBound(b, p_O));
+  return lb;
+}
+
+SurfaceQuery surfaceQueryPruned(const ContactObjectSpec& spec, const ObjectBound& bound, const SimTK::Vec3& p_O,
+                                const double* part_floors) {
   if (spec.shape == ObjectShape::ConvexMesh && !bound.mesh_clusters.clusters.empty())
     return solidQueryPruned(spec, bound.mesh_clusters, p_O);
   if (spec.shape != ObjectShape::Union || bound.parts.size() != spec.parts.size()) return surfaceQuery(spec, p_O);
@@ -215,15 +207,21 @@ SurfaceQuery surfaceQueryPruned(const ContactObjectSpec& spec, const ObjectBound
   // the part with the smallest bound, evaluated: its value bounds the union's from above
   size_t first = 0;
   double first_lb = INFINITY;
+  constexpr size_t kOnStack = 64;
+  double lb_stack[kOnStack];
+  std::vector<double> lb_heap(n > kOnStack ? n : 0);
+  double* lb = n > kOnStack ? lb_heap.data() : lb_stack;
   for (size_t k = 0; k < n; ++k)
-    if (const double lb = lowerBound(bound.parts[k], p_O); lb < first_lb) first_lb = lb, first = k;
+    if ((lb[k] = part_floors ? part_floors[k] : lowerBound(bound.parts[k], p_O)) < first_lb) first_lb = lb[k], first = k;
   const SurfaceQuery q_first = partQuery(first, ~spec.parts[first].X_OP * p_O);
   // s = min_K s_K in part order (first on ties), skipping parts whose bound exceeds s_first
   SurfaceQuery best;
   best.signed_distance_m = INFINITY;
   bool found = false;
   for (size_t k = 0; k < n; ++k) {
-    if (k != first && lowerBound(bound.parts[k], p_O) > q_first.signed_distance_m) continue;
+    if (k != first && lb[k] > q_first.signed_distance_m) continue;
+    // a floor that does not exclude the part: the point's own bound may
+    if (k != first && part_floors && lowerBound(bound.parts[k], p_O) > q_first.signed_distance_m) continue;
     const ContactObjectPart& part = spec.parts[k];
     const SurfaceQuery q = k == first ? q_first : partQuery(k, ~part.X_OP * p_O);
     if (q.signed_distance_m < best.signed_distance_m) {

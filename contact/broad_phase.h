@@ -4,15 +4,17 @@
 // surfaceQuery (contact/contact_object.h): the culled pairs are those whose force is
 // zero under it, and surfaceQueryPruned returns surfaceQuery's value bit for bit.
 //
-// The bound (every shape, its own query semantics): s(p) >= κ |p − c| − ρ, with
-//   sphere    κ = 1, c = 0, ρ = R                 (s = |p| − R)
-//   box       κ = 1/√3, c = 0, ρ = max h_i        (s >= max_i |p_i| − h_i)
-//   cylinder  κ = 1/√2, c = 0, ρ = max(R, H)      (s >= max(ρ_xy − R, |z| − H))
-//   mesh      κ = min_|u|=1 max_i n_i·u (the inradius about 0 of the hull of the facet
-//             normals), c = the centroid, ρ = max_i (d_i − n_i·c)   (s = max_i n_i·p − d_i)
-// since n_i·p − d_i = n_i·(p − c) − (d_i − n_i·c) and max_i n_i·u >= κ for unit u.
-// A union's s = min_K s_K is bounded by κ_min |p − c_O| − max_K (κ_K |c_K − c_O| + ρ_K).
-// Frames: O the object frame (parts' centres expressed in O). Units: m.
+// The bound (every shape, its own query semantics) is a few of its planes: s(p) >=
+// max_j (n_j·p − d_j) over any subset of planes bounding it, since
+//   box       s >= max_i |p_i| − h_i                  (its 6 planes)
+//   cylinder  s >= max(ρ_xy − R, |z| − H)             (8 side planes tangent at R, 2 caps)
+//   sphere    s = |p| − R >= u·p − R for unit u        (14 directions)
+//   mesh      s = max_i (n_i·p − d_i) over all facets (the facets most facing 14 directions)
+//   half-space s = z                                  (its plane)
+// A union's s = min_K s_K is bounded by the min of its parts' bounds. Each bound is
+// 1-Lipschitz in p (unit normals), so a body's contact spheres within radius r of a centre
+// are bounded by the bound at the centre minus r.
+// Frames: O the object frame (parts' planes expressed in O). Units: m.
 #pragma once
 #include <vector>
 
@@ -20,11 +22,10 @@
 
 namespace handsim {
 
-/// s(p) >= kappa |p − c_O| − rho_m for one convex solid (or a whole object), p in O.
+/// s(p) >= max_j (n_j·p − d_j) for one convex solid, p in O; no planes: unbounded.
 struct SolidBound {
-  SimTK::Vec3 c_O{0};
-  double kappa = 0;        ///< in (0, 1]; 0: no bound (never culled)
-  double rho_m = INFINITY;
+  std::vector<SimTK::Vec3> n_O;  ///< unit normals
+  std::vector<double> d_m;
 };
 
 /// A hull's facets grouped by normal direction, for a plane-distance query that skips the
@@ -52,28 +53,34 @@ FacetClusters facetClusters(const ConvexMesh& mesh);
 double meshPlaneDistancePruned(const ConvexMesh& mesh, const FacetClusters& clusters, const SimTK::Vec3& p_O,
                                int* plane = nullptr, int* evaluated = nullptr);
 
-/// The bounds of one object: its whole (unbounded for a half-space) and, for a union,
-/// each part's in the object frame; the facet groups of every mesh (the object's own or
-/// a union part's; empty for other shapes).
+/// The bounds of one object: its own (not a union) or each union part's, in the object
+/// frame; the facet groups of every mesh (the object's own or a union part's; empty for
+/// other shapes).
 struct ObjectBound {
-  SolidBound whole;
+  SolidBound whole;               ///< not a union
   std::vector<SolidBound> parts;  ///< union only, in spec.parts order
   FacetClusters mesh_clusters;                 ///< shape ConvexMesh
   std::vector<FacetClusters> part_clusters;    ///< union: per part (empty unless a mesh)
 };
 
-/// The bounds of a valid object (validateObject). Throws std::invalid_argument if a mesh's
-/// normals do not enclose the origin (not a closed hull).
+/// The bounds of a valid object (validateObject).
 ObjectBound objectBound(const ContactObjectSpec& spec);
 
-/// κ |p − c| − ρ, rounded down by a relative 1e-9 (so floating-point error keeps it a
-/// lower bound); −∞ when unbounded (κ = 0).
+/// max_j (n_j·p − d_j), lowered by 1e-12 m + 1e-12 |p| (so rounding keeps it a lower
+/// bound); −∞ without planes.
 double lowerBound(const SolidBound& b, const SimTK::Vec3& p_O);
+
+/// A lower bound of surfaceQuery(spec, p_O).signed_distance_m: the solid's bound, or the
+/// least of a union's parts' bounds.
+double objectLowerBound(const ObjectBound& bound, const SimTK::Vec3& p_O);
 
 /// surfaceQuery(spec, p_O), the same bits, evaluating a union's part K only when its lower
 /// bound does not exceed the exact value of the part with the smallest bound (every
 /// minimiser is therefore evaluated, and the first one in part order wins as before), and
 /// every mesh by meshPlaneDistancePruned.
-SurfaceQuery surfaceQueryPruned(const ContactObjectSpec& spec, const ObjectBound& bound, const SimTK::Vec3& p_O);
+/// `part_floors` (optional, a union's): per part a lower bound of its lowerBound at p_O
+/// (e.g. a group's bound at its centre less its radius), used before the point's own.
+SurfaceQuery surfaceQueryPruned(const ContactObjectSpec& spec, const ObjectBound& bound, const SimTK::Vec3& p_O,
+                                const double* part_floors = nullptr);
 
 }  // namespace handsim

@@ -3,6 +3,8 @@
 #include "contact/broad_phase.h"
 
 #include <algorithm>
+#include <map>
+#include <tuple>
 #include <cmath>
 #include <set>
 #include <stdexcept>
@@ -21,14 +23,16 @@ struct PointGroup {
   SimTK::MobilizedBodyIndex mobod;
   SimTK::Vec3 p_B{0};   ///< centre, body frame
   double radius_m = 0;
+  int body_group = -1;  ///< a cell's group of its whole body (Data::body_groups)
 };
 
 struct ContactModel::Data {
   const HandModel* model = nullptr;
   std::vector<PlacedObject> objects;
   std::vector<ObjectBound> bounds;        ///< per object (contact/broad_phase.h)
-  std::vector<PointGroup> groups;         ///< the points' bodies
-  std::vector<int> group_of_point;        ///< per point: its group
+  std::vector<PointGroup> body_groups;    ///< the points of each body
+  std::vector<PointGroup> groups;         ///< the points of each (body, cell)
+  std::vector<int> group_of_point;        ///< per point: its (body, cell) group
   std::vector<ContactPointSpec> point_specs;
   std::vector<ResolvedPoint> points;
   ContactOptions options;
@@ -51,12 +55,12 @@ struct PairGeometry {
 
 // Objects are indexed in Data::objects order; a pair (point i, object k) is i·K + k.
 PairGeometry pairGeometry(const ContactModel::Data& d, const SimTK::State& state, const ResolvedPoint& pt,
-                          const PlacedObject& obj) {
+                          const PlacedObject& obj, const double* part_floors = nullptr) {
   const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
   const SimTK::Vec3 p_WC = matter.getMobilizedBody(pt.mobod).findStationLocationInGround(state, pt.p_BC);
   const SimTK::Transform X_WO = matter.getMobilizedBody(obj.mobod).getBodyTransform(state) * obj.X_BO;
   const size_t k = static_cast<size_t>(&obj - d.objects.data());
-  const SurfaceQuery q = d.options.broad_phase ? surfaceQueryPruned(obj.spec, d.bounds[k], ~X_WO * p_WC)
+  const SurfaceQuery q = d.options.broad_phase ? surfaceQueryPruned(obj.spec, d.bounds[k], ~X_WO * p_WC, part_floors)
                                                : surfaceQuery(obj.spec, ~X_WO * p_WC);
   PairGeometry g;
   // d = sd(centre) - r
@@ -67,28 +71,69 @@ PairGeometry pairGeometry(const ContactModel::Data& d, const SimTK::State& state
   return g;
 }
 
+// Pairs farther apart than this by their bound report the bound as their switching
+// function (positive, so no root), the others their signed distance: a pair cannot go from
+// beyond the margin to contact within one integrator step at a hand's speeds, so every
+// root's bracket holds exact values at both ends, as without the broad phase.
+constexpr double kEventExactMargin_m = 0.01;
+
 // Per (group, object), a lower bound of every pair's signed distance (sphere surface to
-// object) in the group: s(p_C) − r_C >= lb(p_B) − radius (κ <= 1); −∞ without a bound or
+// object) in the group: s(p_C) − r_C >= lb(p_B) − radius (the bound is 1-Lipschitz); −∞
 // with the broad phase off. Index g·K + k.
-std::vector<double> groupLowerBounds(const ContactModel::Data& d, const SimTK::State& state) {
-  const size_t K = d.objects.size();
-  std::vector<double> lb(d.groups.size() * K, -INFINITY);
-  if (!d.options.broad_phase) return lb;
-  const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
-  for (size_t g = 0; g < d.groups.size(); ++g) {
-    const SimTK::Vec3 p_W = matter.getMobilizedBody(d.groups[g].mobod).findStationLocationInGround(state, d.groups[g].p_B);
-    for (size_t k = 0; k < K; ++k) {
-      const PlacedObject& obj = d.objects[k];
-      const SimTK::Transform X_WO = matter.getMobilizedBody(obj.mobod).getBodyTransform(state) * obj.X_BO;
-      lb[g * K + k] = lowerBound(d.bounds[k].whole, ~X_WO * p_W) - d.groups[g].radius_m;
-    }
+// The bounds of one evaluation: per (group, object) lb[g·K + k]; for a union, per part a
+// floor of the point's own part bound, floors[(g·K + k)·P + part] (P the most parts).
+struct GroupBounds {
+  std::vector<double> lb, floors;
+  size_t max_parts = 0;
+  const double* partFloors(size_t g, size_t k, size_t K) const {
+    return max_parts ? floors.data() + (g * K + k) * max_parts : nullptr;
   }
-  return lb;
+};
+
+GroupBounds groupLowerBounds(const ContactModel::Data& d, const SimTK::State& state) {
+  const size_t K = d.objects.size();
+  GroupBounds out;
+  out.lb.assign(d.groups.size() * K, -INFINITY);
+  if (!d.options.broad_phase) return out;
+  for (const ObjectBound& b : d.bounds) out.max_parts = std::max(out.max_parts, b.parts.size());
+  out.floors.assign(d.groups.size() * K * out.max_parts, -INFINITY);
+  const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
+  std::vector<SimTK::Transform> X_OW(K);
+  for (size_t k = 0; k < K; ++k)
+    X_OW[k] = ~(matter.getMobilizedBody(d.objects[k].mobod).getBodyTransform(state) * d.objects[k].X_BO);
+  auto centre_O = [&](const PointGroup& g, size_t k) {
+    return X_OW[k] * matter.getMobilizedBody(g.mobod).findStationLocationInGround(state, g.p_B);
+  };
+  // a body beyond the event margin bounds all its cells; otherwise each cell is bounded,
+  // a union part by part (the parts' bounds at the centre less the radius: the floors)
+  std::vector<double> body_lb(d.body_groups.size() * K);
+  for (size_t b = 0; b < d.body_groups.size(); ++b)
+    for (size_t k = 0; k < K; ++k)
+      body_lb[b * K + k] = objectLowerBound(d.bounds[k], centre_O(d.body_groups[b], k)) - d.body_groups[b].radius_m;
+  for (size_t g = 0; g < d.groups.size(); ++g)
+    for (size_t k = 0; k < K; ++k) {
+      const double whole = body_lb[static_cast<size_t>(d.groups[g].body_group) * K + k];
+      if (whole > kEventExactMargin_m) {
+        out.lb[g * K + k] = whole;
+        continue;
+      }
+      const SimTK::Vec3 p_O = centre_O(d.groups[g], k);
+      const ObjectBound& ob = d.bounds[k];
+      double cell = ob.parts.empty() ? lowerBound(ob.whole, p_O) - d.groups[g].radius_m : INFINITY;
+      double* floors = out.floors.data() + (g * K + k) * out.max_parts;
+      for (size_t part = 0; part < ob.parts.size(); ++part)
+        cell = std::min(cell, floors[part] = lowerBound(ob.parts[part], p_O) - d.groups[g].radius_m);
+      out.lb[g * K + k] = std::max(whole, cell);
+    }
+  return out;
 }
 
-// The lower bound of pair (point i, object k).
-double pairLowerBound(const ContactModel::Data& d, const std::vector<double>& lb, size_t point, size_t k) {
-  return lb[static_cast<size_t>(d.group_of_point[point]) * d.objects.size() + k];
+// The lower bound of pair (point i, object k), and its union part floors.
+double pairLowerBound(const ContactModel::Data& d, const GroupBounds& gb, size_t point, size_t k) {
+  return gb.lb[static_cast<size_t>(d.group_of_point[point]) * d.objects.size() + k];
+}
+const double* pairFloors(const ContactModel::Data& d, const GroupBounds& gb, size_t point, size_t k) {
+  return gb.partFloors(static_cast<size_t>(d.group_of_point[point]), k, d.objects.size());
 }
 
 struct PairForce {
@@ -114,9 +159,9 @@ ModeVector& updModes(const ContactModel::Data& d, SimTK::State& state) {
 bool inContact(int mode, double delta) { return mode == kAuto ? delta > 0 : mode == kOn; }
 
 PairForce pairForce(const ContactModel::Data& d, const SimTK::State& state, const ResolvedPoint& pt,
-                    const PlacedObject& obj, int mode) {
+                    const PlacedObject& obj, int mode, const double* part_floors = nullptr) {
   PairForce f;
-  f.geom = pairGeometry(d, state, pt, obj);
+  f.geom = pairGeometry(d, state, pt, obj, part_floors);
   const double delta = -f.geom.signed_distance_m;
   const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
   const SimTK::MobilizedBody& hand = matter.getMobilizedBody(pt.mobod);
@@ -152,7 +197,7 @@ std::pair<double, double> applyPairForces(const ContactModel::Data& d, const Sim
   const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
   double power = 0, pull_N = 0;
   const ModeVector& mode = modes(d, state);
-  const std::vector<double> lb = groupLowerBounds(d, state);
+  const GroupBounds lb = groupLowerBounds(d, state);
   int pair = 0;
   for (size_t i = 0; i < d.points.size(); ++i) {
     const ResolvedPoint& pt = d.points[i];
@@ -163,7 +208,7 @@ std::pair<double, double> applyPairForces(const ContactModel::Data& d, const Sim
         ++pair;
         continue;
       }
-      const PairForce f = pairForce(d, state, pt, obj, mode[pair++]);
+      const PairForce f = pairForce(d, state, pt, obj, mode[pair++], pairFloors(d, lb, i, k));
       power += f.dissipated_power_W;
       pull_N += std::min(f.Fn, 0.0);
       if (f.Fn == 0 && f.F_t_W == SimTK::Vec3(0)) continue;
@@ -197,13 +242,13 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
   SimTK::Real calcPotentialEnergy(const SimTK::State& state) const override {
     const ContactModel::Data& d = *data_;
     double energy = 0;
-    const std::vector<double> lb = groupLowerBounds(d, state);
+    const GroupBounds lb = groupLowerBounds(d, state);
     for (size_t i = 0; i < d.points.size(); ++i)
       for (size_t k = 0; k < d.objects.size(); ++k)
         // apart by its bound: no elastic energy
         if (!(pairLowerBound(d, lb, i, k) > 0))
           energy += elasticEnergy(d.options.law, d.objects[k].spec.material.stiffness_N_per_m,
-                                  -pairGeometry(d, state, d.points[i], d.objects[k]).signed_distance_m);
+                                  -pairGeometry(d, state, d.points[i], d.objects[k], pairFloors(d, lb, i, k)).signed_distance_m);
     return energy;
   }
 
@@ -227,29 +272,47 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
 
 namespace {
 
-// The points' bodies as groups: centre the mean of their stations, radius the farthest
-// sphere surface from it.
-void groupPoints(ContactModel::Data& d) {
+// Groups of points: one per body and cell of this side (body frame), so a large link (a
+// palm) is bounded by several small spheres, not one that always reaches the object.
+constexpr double kGroupCell_m = 0.02;
+
+// The points grouped by (body, cell of side cell_m; infinite: the whole body): centre the
+// mean of their stations, radius the farthest sphere surface from it (rounded up).
+std::vector<PointGroup> groupPoints(const std::vector<ResolvedPoint>& points, double cell_m, std::vector<int>& group_of_point) {
+  std::vector<PointGroup> groups;
   std::vector<std::vector<size_t>> members;
-  for (size_t i = 0; i < d.points.size(); ++i) {
-    size_t g = 0;
-    while (g < d.groups.size() && d.groups[g].mobod != d.points[i].mobod) ++g;
-    if (g == d.groups.size()) {
-      d.groups.push_back({d.points[i].mobod, SimTK::Vec3(0), 0});
+  std::map<std::tuple<int, long, long, long>, size_t> group_of_cell;
+  group_of_point.clear();
+  for (size_t i = 0; i < points.size(); ++i) {
+    const SimTK::Vec3& p = points[i].p_BC;
+    auto cell = [&](int a) { return std::isfinite(cell_m) ? std::lround(std::floor(p[a] / cell_m)) : 0L; };
+    const auto key = std::make_tuple(static_cast<int>(points[i].mobod), cell(0), cell(1), cell(2));
+    const auto [it, fresh] = group_of_cell.emplace(key, groups.size());
+    if (fresh) {
+      groups.push_back({points[i].mobod, SimTK::Vec3(0), 0, -1});
       members.emplace_back();
     }
-    members[g].push_back(i);
-    d.group_of_point.push_back(static_cast<int>(g));
+    members[it->second].push_back(i);
+    group_of_point.push_back(static_cast<int>(it->second));
   }
-  for (size_t g = 0; g < d.groups.size(); ++g) {
+  for (size_t g = 0; g < groups.size(); ++g) {
     SimTK::Vec3 c(0);
-    for (size_t i : members[g]) c += d.points[i].p_BC;
+    for (size_t i : members[g]) c += points[i].p_BC;
     c /= static_cast<double>(members[g].size());
     double r = 0;
-    for (size_t i : members[g]) r = std::max(r, (d.points[i].p_BC - c).norm() + d.points[i].spec.radius_m);
-    d.groups[g].p_B = c;
-    d.groups[g].radius_m = r * (1 + 1e-9) + 1e-12;  // rounded up: a bound
+    for (size_t i : members[g]) r = std::max(r, (points[i].p_BC - c).norm() + points[i].spec.radius_m);
+    groups[g].p_B = c;
+    groups[g].radius_m = r * (1 + 1e-9) + 1e-12;  // rounded up: a bound
   }
+  return groups;
+}
+
+// Data::body_groups, Data::groups (cells) and each cell's body group.
+void groupPoints(ContactModel::Data& d) {
+  std::vector<int> body_of_point;
+  d.body_groups = groupPoints(d.points, INFINITY, body_of_point);
+  d.groups = groupPoints(d.points, kGroupCell_m, d.group_of_point);
+  for (size_t i = 0; i < d.points.size(); ++i) d.groups[static_cast<size_t>(d.group_of_point[i])].body_group = body_of_point[i];
 }
 
 }  // namespace
@@ -345,13 +408,13 @@ std::vector<double> ContactModel::normalForces(const SimTK::State& state) const 
   std::vector<double> out;
   out.reserve(numPairs());
   const ModeVector& mode = modes(*data_, state);
-  const std::vector<double> lb = groupLowerBounds(*data_, state);
+  const GroupBounds lb = groupLowerBounds(*data_, state);
   int pair = 0;
   for (size_t i = 0; i < data_->points.size(); ++i)
     for (size_t k = 0; k < data_->objects.size(); ++k, ++pair)
       out.push_back(mode[pair] != kOn && pairLowerBound(*data_, lb, i, k) > 0
                         ? 0.0
-                        : pairForce(*data_, state, data_->points[i], data_->objects[k], mode[pair]).Fn);
+                        : pairForce(*data_, state, data_->points[i], data_->objects[k], mode[pair], pairFloors(*data_, lb, i, k)).Fn);
   return out;
 }
 
@@ -400,20 +463,16 @@ double ContactModel::elasticEnergy(const SimTK::State& state) const {
 
 namespace {
 
-// Pairs farther apart than this by their bound report the bound as their switching
-// function (positive, so no root), the others their signed distance: a pair cannot go from
-// beyond the margin to contact within one integrator step at a hand's speeds, so every
-// root's bracket holds exact values at both ends, as without the broad phase.
-constexpr double kEventExactMargin_m = 0.01;
-
 // g_i: every pair's signed distance, or its bound when apart by more than the margin.
 void eventValues(const ContactModel::Data& d, const SimTK::State& state, double* g) {
-  const std::vector<double> lb = groupLowerBounds(d, state);
+  const GroupBounds lb = groupLowerBounds(d, state);
   int pair = 0;
   for (size_t i = 0; i < d.points.size(); ++i)
     for (size_t k = 0; k < d.objects.size(); ++k, ++pair) {
       const double bound = pairLowerBound(d, lb, i, k);
-      g[pair] = bound > kEventExactMargin_m ? bound : pairGeometry(d, state, d.points[i], d.objects[k]).signed_distance_m;
+      g[pair] = bound > kEventExactMargin_m
+                    ? bound
+                    : pairGeometry(d, state, d.points[i], d.objects[k], pairFloors(d, lb, i, k)).signed_distance_m;
     }
 }
 
