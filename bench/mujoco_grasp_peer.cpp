@@ -217,7 +217,8 @@ std::string graspMjcf(const handsim::Config& cfg, const handsim::HandDescription
     int k = 0;
     for (const auto* p : by_link[link])
       inner += "<geom name='" + link + "_s" + std::to_string(k++) + "' class='contact' pos='" + vec3(p->p_L) + "' size='" +
-               num(p->radius_m) + "'/>";
+               num(p->radius_m) + "'" + (p->mu_static != sc.mu ? " friction='" + num(p->mu_static) + " 0 0'" : std::string()) +
+               "/>";
     sc.n_spheres += k;
     for (const auto& j : desc.joints) {
       if (j.parent != link) continue;
@@ -288,6 +289,10 @@ std::string graspMjcf(const handsim::Config& cfg, const handsim::HandDescription
   // never each other; priority 1: their solref/solimp/friction are used
   return "<mujoco model='" + desc.name + "_grasp'><compiler angle='radian' inertiafromgeom='false'/>"
          "<option timestep='" + num(dt) + "' integrator='Euler' cone='elliptic' gravity='" + vec3(g) + "'/>"
+         // room for up to 2000 contacts (MuJoCo 2.2 drops contacts beyond nconmax; its
+         // constraint matrices are njmax² dense, so njmax stays at 3 rows a contact)
+         "<size nconmax='" + std::to_string(std::min(2000, std::max(100, static_cast<int>(points.size())))) + "' njmax='" +
+         std::to_string(std::min(6000, std::max(500, 3 * static_cast<int>(points.size())))) + "'/>"
          "<default><default class='contact'><geom type='sphere' contype='0' conaffinity='1' condim='3' priority='1' "
          "friction='" + num(sc.mu) + " 0 0' margin='0'/></default></default>"
          "<asset>" + assets + "</asset><worldbody>" + obj + "<body name='" + desc.root_link + "' pos='" + vec3(mo.X_WRoot.p()) + "' quat='" +
@@ -634,9 +639,9 @@ int main(int argc, char** argv) {
     return handsim::frictionCoefficient(table, it == link_mat.end() ? links_default : it->second, cfg.objects[0].material);
   };
   const std::vector<handsim::ContactPointSpec> points = handsim::sampledContactPoints(cfg, *desc, mu_of);
+  // the spheres' friction: the first sphere's mu as the class default, the others per geom
+  // (priority 1: a sphere's own friction is used against the object)
   sc.mu = points.at(0).mu_static;
-  for (const auto& p : points)
-    if (p.mu_static != sc.mu) throw std::runtime_error("this peer uses one mu for every contact sphere");
 
   const std::string xml = graspMjcf(cfg, *desc, model, points, dt, sc);
   const std::string xml_file = mjcf_path.empty() ? "/tmp/handsim_mujoco_grasp_peer.mjcf.xml" : mjcf_path;

@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
-# The benchmark suite, in one run (~10 min on 2 cores):
+# The benchmark suite, in one run (~25 min on 2 cores):
 #   micro (Google Benchmark), macro (paper configs, real-time factor),
 #   work-precision (handsim integrators) + MuJoCo peer, sweeps (throughput,
 #   time outside integration via callgrind), grasp planning (plan_bench.sh),
-#   then the plots and the table.
+#   real assets (real_assets.sh: LEAP + decomposed mug), then the plots and the table.
 # Usage: bench/run.sh [BUILD_DIR] [--quick]
 # Writes bench/results/*.csv, *.png, table.md, machine.txt.
 set -euo pipefail
@@ -87,6 +87,9 @@ fi
 
 echo "== grasp planning (kind plan)"
 bash "$HERE/plan_bench.sh" "$BUILD" "$OUT/plan.csv" >/dev/null
+
+echo "== real assets (LEAP + decomposed mug: bench/real_assets.sh)"
+bash "$HERE/real_assets.sh" "$BUILD" >/dev/null
 
 echo "load average at end: $(cut -d' ' -f1-3 /proc/loadavg)" >> "$OUT/machine.txt"
 echo "== plots and table"

@@ -195,7 +195,7 @@ SurfaceQuery surfaceQueryPruned(const ContactObjectSpec& spec, const ObjectBound
                                 const double* part_floors) {
   if (spec.shape == ObjectShape::ConvexMesh && !bound.mesh_clusters.clusters.empty())
     return solidQueryPruned(spec, bound.mesh_clusters, p_O);
-  if (spec.shape != ObjectShape::Union || bound.parts.size() != spec.parts.size()) return surfaceQuery(spec, p_O);
+  if (spec.shape != ObjectShape::Union || bound.parts.size() != spec.parts.size()) return surfaceQueryExhaustive(spec, p_O);
   // one part: its facet groups, or its closed form
   auto partQuery = [&](size_t k, const SimTK::Vec3& p_P) {
     const ContactObjectPart& part = spec.parts[k];
@@ -230,7 +230,7 @@ SurfaceQuery surfaceQueryPruned(const ContactObjectSpec& spec, const ObjectBound
       found = true;
     }
   }
-  return found ? best : surfaceQuery(spec, p_O);  // all NaN: as the brute force does
+  return found ? best : surfaceQueryExhaustive(spec, p_O);  // all NaN: as the brute force does
 }
 
 }  // namespace handsim

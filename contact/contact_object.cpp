@@ -1,5 +1,7 @@
 #include "contact/contact_object.h"
 
+#include "contact/broad_phase.h"
+
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
@@ -298,6 +300,10 @@ double partVolume(const ContactObjectPart& part) {
 SurfaceQuery partSurfaceQuery(const ContactObjectPart& part, const SimTK::Vec3& p_P) { return solidQuery(part, p_P); }
 
 SurfaceQuery surfaceQuery(const ContactObjectSpec& spec, const SimTK::Vec3& p_O) {
+  return spec.bound ? surfaceQueryPruned(spec, *spec.bound, p_O) : surfaceQueryExhaustive(spec, p_O);
+}
+
+SurfaceQuery surfaceQueryExhaustive(const ContactObjectSpec& spec, const SimTK::Vec3& p_O) {
   switch (spec.shape) {
     case ObjectShape::HalfSpace: {
       // d = z_O, n = +z_O

@@ -25,6 +25,8 @@ namespace handsim {
 
 enum class ObjectShape { HalfSpace, Box, Sphere, Cylinder, ConvexMesh, Union };
 
+struct ObjectBound;  // contact/broad_phase.h
+
 /// "halfspace" (alias "wall", "plane"), "box", "sphere", "cylinder", "mesh", "union" -> shape.
 /// Throws std::invalid_argument naming the unknown shape and the accepted names.
 ObjectShape objectShapeFromName(const std::string& name);
@@ -63,6 +65,10 @@ struct ContactObjectSpec {
   ContactMaterial material;
   bool free = false;                     ///< false: welded to Ground; true: MobilizedBody::Free
   double mass_kg = 0.1;                  ///< free objects: mass (uniform solid of the shape)
+  /// Optional, immutable: objectBound(*this) (contact/broad_phase.h). With it surfaceQuery
+  /// evaluates only the parts and facets that can be nearest, the same bits; it must be
+  /// rebuilt if the shape is changed.
+  std::shared_ptr<const ObjectBound> bound;
 };
 
 /// Volume of a part's solid (m³): 8 hx hy hz (box), 4/3 π R³ (sphere),
@@ -108,6 +114,9 @@ struct SurfaceQuery {
 /// surface) is at least that; the two agree where the deepest part's nearest
 /// face is on the union's surface (not buried in another part).
 SurfaceQuery surfaceQuery(const ContactObjectSpec& spec, const SimTK::Vec3& p_O);
+
+/// surfaceQuery evaluating every part and facet (what spec.bound accelerates).
+SurfaceQuery surfaceQueryExhaustive(const ContactObjectSpec& spec, const SimTK::Vec3& p_O);
 
 /// One union part's signed distance and normal in its own frame P (p_P = X_PO p_O): the
 /// term s_K of the union's min. Throws std::invalid_argument for a part that is not a

@@ -34,6 +34,7 @@ Run: /usr/bin/python3 scripts/make_decomposed_mug.py   (python3 with numpy)
 """
 import math
 import os
+import sys
 
 import numpy as np
 
@@ -207,4 +208,12 @@ def main():
 
 
 if __name__ == "__main__":
+    # --wall N (a multiple of N_BOTTOM) and --out PATH: other part counts for the scaling benchmark
+    args = sys.argv[1:]
+    if "--wall" in args:
+        N_WALL = int(args[args.index("--wall") + 1])
+        if N_WALL % N_BOTTOM or N_WALL < N_BOTTOM:
+            raise SystemExit(f"--wall {N_WALL}: a positive multiple of {N_BOTTOM}")
+    if "--out" in args:
+        OUT = args[args.index("--out") + 1]
     main()

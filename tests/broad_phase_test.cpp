@@ -68,11 +68,11 @@ TEST(BroadPhase, BoundsAreLowerBoundsOfEveryShape) {
     for (int i = 0; i < 400; ++i) {
       const SimTK::Vec3 p = randomPoint(rng, i % 2 ? 0.08 : 0.4);
       const double s = surfaceQuery(spec, p).signed_distance_m;
-      EXPECT_LE(lowerBound(b.whole, p), s) << trial << " " << p;
+      EXPECT_LE(objectLowerBound(b, p), s) << trial << " " << p;
       for (size_t k = 0; k < spec.parts.size(); ++k)
         EXPECT_LE(lowerBound(b.parts[k], p), partSurfaceQuery(spec.parts[k], ~spec.parts[k].X_OP * p).signed_distance_m);
       ++checked;
-      tight += lowerBound(b.whole, p) > 0.5 * s && s > 0;
+      tight += objectLowerBound(b, p) > 0.5 * s && s > 0;
     }
   }
   // not vacuous: far away the bound is within a factor 2 of the distance
@@ -91,6 +91,15 @@ TEST(BroadPhase, PrunedUnionQueryIsTheBruteForceBitForBit) {
       ASSERT_EQ(brute.signed_distance_m, fast.signed_distance_m) << trial << " " << p;
       ASSERT_EQ(SimTK::Vec3(brute.n_O), SimTK::Vec3(fast.n_O)) << trial << " " << p;
     }
+  }
+  // with spec.bound, surfaceQuery itself prunes: still the exhaustive bits
+  std::mt19937_64 rng2(3);
+  ContactObjectSpec bounded = randomUnion(rng2, 27);
+  bounded.bound = std::make_shared<const ObjectBound>(objectBound(bounded));
+  for (int i = 0; i < 2000; ++i) {
+    const SimTK::Vec3 p = randomPoint(rng2, 0.1);
+    ASSERT_EQ(surfaceQuery(bounded, p).signed_distance_m, surfaceQueryExhaustive(bounded, p).signed_distance_m);
+    ASSERT_EQ(SimTK::Vec3(surfaceQuery(bounded, p).n_O), SimTK::Vec3(surfaceQueryExhaustive(bounded, p).n_O));
   }
   // a single mesh, a box and a half-space pass through unchanged
   ContactObjectSpec box;

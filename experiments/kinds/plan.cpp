@@ -7,6 +7,7 @@
 #include <optional>
 #include <tuple>
 
+#include "contact/broad_phase.h"
 #include "contact/grasp_energy.h"
 #include "contact/link_contact_points.h"
 #include "control/simulated_annealing.h"
@@ -342,6 +343,8 @@ std::unique_ptr<PlanRun> buildRun(const Config& cfg) {
   run->plant = std::make_unique<HandModel>(*desc, mo);
   HandModel& model = *run->plant;
   run->object = toContactObjectSpec(cfg.objects[0]);
+  // the planner's distance queries evaluate only the parts and facets that can be nearest
+  run->object.bound = std::make_shared<const ObjectBound>(objectBound(run->object));
   run->p_OCog = Eigen::Vector3d(objectCenterOfMass(run->object)[0], objectCenterOfMass(run->object)[1],
                                 objectCenterOfMass(run->object)[2]);
   run->max_radius_m = objectMaxRadius(run->object);
