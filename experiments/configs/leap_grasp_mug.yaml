@@ -31,6 +31,9 @@
 # sphere-against-hull distances), reached from the contact forces (71 %:
 # the Jacobian's finite differences 38 %, Newton residuals 29 %) and the
 # contact-onset root functions (25 %).
+# With the broad phase (contact/broad_phase.h, the default): 19.7 s wall, every
+# output file byte for byte the brute force's (contact_model.broad_phase: false);
+# bench/real_assets.sh measures both and the MuJoCo twin.
 # Run: handsim run experiments/configs/leap_grasp_mug.yaml --plot
 # Degrees and millimetres here, SI inside.
 kind: grasp
