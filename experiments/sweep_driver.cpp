@@ -98,13 +98,11 @@ class Progress {
     const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
     const double rate = el > 0 ? done / el : 0;
     const double eta = rate > 0 ? (total_ - done) / rate : 0;
-    if (tty_) {
-      std::fprintf(stderr, "\rsweep: %zu/%zu runs, %.2f runs/s, ETA %.0f s   ", done, total_, rate, eta);
-      if (done == total_) std::fprintf(stderr, "\n");
-    } else if (done == total_ || done * 10 / std::max<size_t>(total_, 1) != last_decile_) {
-      last_decile_ = done * 10 / std::max<size_t>(total_, 1);
-      std::fprintf(stderr, "sweep: %zu/%zu runs, %.2f runs/s, ETA %.0f s\n", done, total_, rate, eta);
-    }
+    // on a terminal only (logs and CI stay quiet), at most 4 updates a second and the last
+    if (!tty_ || (done != total_ && el - last_print_s_ < 0.25)) return;
+    last_print_s_ = el;
+    std::fprintf(stderr, "\rsweep: %zu/%zu runs, %.2f runs/s, ETA %.0f s   ", done, total_, rate, eta);
+    if (done == total_) std::fprintf(stderr, "\n");
   }
 
  private:
@@ -112,7 +110,7 @@ class Progress {
   bool tty_;
   std::chrono::steady_clock::time_point start_;
   std::mutex mu_;
-  size_t last_decile_ = 0;
+  double last_print_s_ = -1;
 };
 
 // Test hook: HANDSIM_TEST_EXIT_AFTER_RUNS=N ends the process abruptly after N
