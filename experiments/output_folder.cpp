@@ -2,11 +2,10 @@
 
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <set>
-#include <sstream>
 
+#include "experiments/atomic_file.h"
 #include "experiments/config.h"
 #include "experiments/csv_writer.h"
 #include "experiments/experiment.h"
@@ -41,13 +40,11 @@ bool isRunFileName(const std::string& name) {
   return names.count(name) || ext == ".png" || ext == ".pdf";
 }
 
+// A JSON file, or null when unreadable or not JSON.
 nlohmann::json readJsonOrNull(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
   try {
-    return nlohmann::json::parse(ss.str());
-  } catch (const std::exception&) {
+    return nlohmann::json::parse(readFile(p.string()), nullptr, false);
+  } catch (const std::runtime_error&) {
     return nullptr;
   }
 }

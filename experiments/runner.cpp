@@ -4,8 +4,6 @@
 #include <cmath>
 #include <exception>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include "contact/integrators.h"
 #include "experiments/atomic_file.h"
@@ -55,10 +53,13 @@ void clearOutputs(const fs::path& dir, const ExperimentKind& kind) {
   const size_t n = names.size();
   for (size_t i = 0; i < n; ++i) names.push_back(partialName(names[i]));
   // and what the folder's last run wrote (its meta.json's "files": plain names in this folder only)
-  std::ifstream old_meta(dir / "meta.json");
-  std::stringstream text;
-  text << old_meta.rdbuf();
-  const ordered_json old = ordered_json::parse(text.str(), nullptr, false);
+  ordered_json old;
+  try {
+    std::error_code ec;
+    if (fs::exists(dir / "meta.json", ec)) old = ordered_json::parse(readFile((dir / "meta.json").string()), nullptr, false);
+  } catch (const std::runtime_error&) {
+    // unreadable: nothing listed to remove
+  }
   if (old.is_object() && old.contains("files") && old["files"].is_object())
     for (const auto& [name, written] : old["files"].items())
       for (const ordered_json& f : {ordered_json(name), written})
