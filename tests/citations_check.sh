@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Citations must resolve inside the repository. Fails, listing file:line, when
-# a tracked file outside docs/
+# a tracked file other than docs/references.md (the README and the docs/ pages
+# included)
 #  - cites something that does not exist here: an OCR text by number
 #    ("seed 0NN", "seed §"), the notes kept next to them ("reference README",
 #    "reference §N") or an external tracker ("issue N"); cite the paper by its
@@ -17,12 +18,12 @@ fail=0
 
 if [ ! -f "$refs" ]; then echo "citations: $refs is missing"; exit 1; fi
 
-files() {  # tracked files (NUL-separated) outside docs/, without this script
+files() {  # tracked files (NUL-separated) but docs/references.md and this script
   if git -C "$root" rev-parse --is-inside-work-tree >/dev/null 2>&1; then
-    git -C "$root" ls-files -z -- . ':!docs/' ":!$self"
+    git -C "$root" ls-files -z -- . ':!docs/references.md' ":!$self"
   else
-    (cd "$root" && find . -path ./.git -prune -o -path './build*' -prune -o -path ./docs -prune \
-      -o -type f ! -path "./$self" -print0 | sed -z 's|^\./||')
+    (cd "$root" && find . -path ./.git -prune -o -path './build*' -prune -o -type f ! -path ./docs/references.md \
+      ! -path "./$self" -print0 | sed -z 's|^\./||')
   fi
 }
 
