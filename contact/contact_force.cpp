@@ -26,6 +26,16 @@ struct PointGroup {
   int body_group = -1;  ///< a cell's group of its whole body (Data::body_groups)
 };
 
+// A link's collision solid for hand-hand contact, and the points that may touch it.
+struct HandSolid {
+  PlacedObject placed;            ///< mobod = the link's body, X_BO = X_BL
+  ObjectBound bound;
+  std::string link;
+  std::vector<char> allowed;      ///< per point: far enough in the tree and not excluded
+  std::vector<int> points;        ///< the allowed points
+  std::vector<int> body_groups;   ///< the body groups holding an allowed point
+};
+
 struct ContactModel::Data {
   const HandModel* model = nullptr;
   std::vector<PlacedObject> objects;
@@ -33,6 +43,9 @@ struct ContactModel::Data {
   std::vector<PointGroup> body_groups;    ///< the points of each body
   std::vector<PointGroup> groups;         ///< the points of each (body, cell)
   std::vector<int> group_of_point;        ///< per point: its (body, cell) group
+  std::vector<std::vector<int>> cells_of_body;   ///< per body group: its cell groups
+  std::vector<std::vector<int>> points_of_cell;  ///< per cell group: its points
+  std::vector<HandSolid> hand_solids;     ///< hand-hand contact (options.hand_hand)
   std::vector<ContactPointSpec> point_specs;
   std::vector<ResolvedPoint> points;
   ContactOptions options;
@@ -55,12 +68,11 @@ struct PairGeometry {
 
 // Objects are indexed in Data::objects order; a pair (point i, object k) is i·K + k.
 PairGeometry pairGeometry(const ContactModel::Data& d, const SimTK::State& state, const ResolvedPoint& pt,
-                          const PlacedObject& obj, const double* part_floors = nullptr) {
+                          const PlacedObject& obj, const ObjectBound& bound, const double* part_floors = nullptr) {
   const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
   const SimTK::Vec3 p_WC = matter.getMobilizedBody(pt.mobod).findStationLocationInGround(state, pt.p_BC);
   const SimTK::Transform X_WO = matter.getMobilizedBody(obj.mobod).getBodyTransform(state) * obj.X_BO;
-  const size_t k = static_cast<size_t>(&obj - d.objects.data());
-  const SurfaceQuery q = d.options.broad_phase ? surfaceQueryPruned(obj.spec, d.bounds[k], ~X_WO * p_WC, part_floors)
+  const SurfaceQuery q = d.options.broad_phase ? surfaceQueryPruned(obj.spec, bound, ~X_WO * p_WC, part_floors)
                                                : surfaceQuery(obj.spec, ~X_WO * p_WC);
   PairGeometry g;
   // d = sd(centre) - r
@@ -158,10 +170,12 @@ ModeVector& updModes(const ContactModel::Data& d, SimTK::State& state) {
 // λ of eq. 12: from the sign of δ (Auto) or latched by the event hooks.
 bool inContact(int mode, double delta) { return mode == kAuto ? delta > 0 : mode == kOn; }
 
+// hand_hand: the pair's μ is its material's (a point's own μ is for the objects).
 PairForce pairForce(const ContactModel::Data& d, const SimTK::State& state, const ResolvedPoint& pt,
-                    const PlacedObject& obj, int mode, const double* part_floors = nullptr) {
+                    const PlacedObject& obj, const ObjectBound& bound, int mode, const double* part_floors = nullptr,
+                    bool hand_hand = false) {
   PairForce f;
-  f.geom = pairGeometry(d, state, pt, obj, part_floors);
+  f.geom = pairGeometry(d, state, pt, obj, bound, part_floors);
   const double delta = -f.geom.signed_distance_m;
   const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
   const SimTK::MobilizedBody& hand = matter.getMobilizedBody(pt.mobod);
@@ -178,8 +192,8 @@ PairForce pairForce(const ContactModel::Data& d, const SimTK::State& state, cons
   // v_t = v_rel - (n · v_rel) n
   f.v_t_W = v_rel - SimTK::dot(n, v_rel) * n;
   if (d.options.friction)
-    f.F_t_W = regularizedCoulombFriction(pt.spec.mu_static >= 0 ? pt.spec.mu_static : m.mu_static,
-                                         pt.spec.mu_dynamic >= 0 ? pt.spec.mu_dynamic : m.mu_dynamic, f.Fn, f.v_t_W,
+    f.F_t_W = regularizedCoulombFriction(pt.spec.mu_static >= 0 && !hand_hand ? pt.spec.mu_static : m.mu_static,
+                                         pt.spec.mu_dynamic >= 0 && !hand_hand ? pt.spec.mu_dynamic : m.mu_dynamic, f.Fn, f.v_t_W,
                                          d.options.friction_transition_velocity_m_per_s);
   // P_diss = (Fn - F_el) δ̇ - F_t · v_t
   const double F_el = d.options.law.kind == NormalForceLawKind::LinearSpringDamper
@@ -187,6 +201,56 @@ PairForce pairForce(const ContactModel::Data& d, const SimTK::State& state, cons
                          : elasticNormalForce(d.options.law, m.stiffness_N_per_m, delta);
   f.dissipated_power_W = (f.Fn - F_el) * f.delta_dot - SimTK::dot(f.F_t_W, f.v_t_W);
   return f;
+}
+
+// Calls f(point, solid, part_floors) for every hand-hand pair not proved apart, solid by
+// solid, in point order (the brute force's order, so sums are the same bits): with the
+// broad phase, a body group or a cell whose bound (the solid's bound at its centre less its
+// radius) is positive is skipped, as for the objects; without it every allowed pair.
+template <class F>
+void forEachNearHandHandPair(const ContactModel::Data& d, const SimTK::State& state, F&& f) {
+  const SimTK::SimbodyMatterSubsystem& matter = d.model->matter();
+  std::vector<double> floors;                 // per near cell, the solid's part floors
+  std::vector<std::pair<int, size_t>> near;   // (point, its cell's slot in floors)
+  for (const HandSolid& solid : d.hand_solids) {
+    if (!d.options.broad_phase) {
+      for (int i : solid.points) f(static_cast<size_t>(i), solid, nullptr);
+      continue;
+    }
+    const SimTK::Transform X_OW = ~(matter.getMobilizedBody(solid.placed.mobod).getBodyTransform(state) * solid.placed.X_BO);
+    auto centre_O = [&](const PointGroup& g) { return X_OW * matter.getMobilizedBody(g.mobod).findStationLocationInGround(state, g.p_B); };
+    const size_t P = solid.bound.parts.size();
+    floors.clear();
+    near.clear();
+    for (int b : solid.body_groups) {
+      const PointGroup& body = d.body_groups[static_cast<size_t>(b)];
+      if (objectLowerBound(solid.bound, centre_O(body)) - body.radius_m > 0) continue;
+      for (int g : d.cells_of_body[static_cast<size_t>(b)]) {
+        const PointGroup& cell = d.groups[static_cast<size_t>(g)];
+        const SimTK::Vec3 p_O = centre_O(cell);
+        const size_t slot = floors.size();
+        double lb = INFINITY;
+        for (size_t part = 0; part < P; ++part) {
+          floors.push_back(lowerBound(solid.bound.parts[part], p_O) - cell.radius_m);
+          lb = std::min(lb, floors.back());
+        }
+        if (lb > 0) {
+          floors.resize(slot);
+          continue;
+        }
+        for (int i : d.points_of_cell[static_cast<size_t>(g)])
+          if (solid.allowed[static_cast<size_t>(i)]) near.emplace_back(i, slot);
+      }
+    }
+    std::sort(near.begin(), near.end());
+    for (const auto& [i, slot] : near) f(static_cast<size_t>(i), solid, floors.data() + slot);
+  }
+}
+
+// A hand-hand pair's force (λ from the sign of δ: these pairs are not latched).
+PairForce handHandForce(const ContactModel::Data& d, const SimTK::State& state, size_t point, const HandSolid& solid,
+                        const double* floors) {
+  return pairForce(d, state, d.points[point], solid.placed, solid.bound, kAuto, floors, true);
 }
 
 // Every pair's force as body forces: F_hand = Fn n + F_t on the hand at the
@@ -208,7 +272,7 @@ std::pair<double, double> applyPairForces(const ContactModel::Data& d, const Sim
         ++pair;
         continue;
       }
-      const PairForce f = pairForce(d, state, pt, obj, mode[pair++], pairFloors(d, lb, i, k));
+      const PairForce f = pairForce(d, state, pt, obj, d.bounds[k], mode[pair++], pairFloors(d, lb, i, k));
       power += f.dissipated_power_W;
       pull_N += std::min(f.Fn, 0.0);
       if (f.Fn == 0 && f.F_t_W == SimTK::Vec3(0)) continue;
@@ -221,6 +285,18 @@ std::pair<double, double> applyPairForces(const ContactModel::Data& d, const Sim
       }
     }
   }
+  // hand-hand: F on the point's link, −F on the solid's, both always (both are the hand)
+  forEachNearHandHandPair(d, state, [&](size_t i, const HandSolid& solid, const double* floors) {
+    const PairForce f = handHandForce(d, state, i, solid, floors);
+    power += f.dissipated_power_W;
+    pull_N += std::min(f.Fn, 0.0);
+    if (f.Fn == 0 && f.F_t_W == SimTK::Vec3(0)) return;
+    const SimTK::Vec3 F_W = f.Fn * SimTK::Vec3(f.geom.n_W) + f.F_t_W;
+    for (const auto& [mobod, sign] : {std::pair{d.points[i].mobod, 1.0}, std::pair{solid.placed.mobod, -1.0}}) {
+      const SimTK::MobilizedBody& body = matter.getMobilizedBody(mobod);
+      body.applyForceToBodyPoint(state, body.findStationAtGroundPoint(state, f.geom.p_WContact), sign * F_W, bodyForces);
+    }
+  });
   return {power, pull_N};
 }
 
@@ -248,7 +324,11 @@ class ContactForceImpl : public SimTK::Force::Custom::Implementation {
         // apart by its bound: no elastic energy
         if (!(pairLowerBound(d, lb, i, k) > 0))
           energy += elasticEnergy(d.options.law, d.objects[k].spec.material.stiffness_N_per_m,
-                                  -pairGeometry(d, state, d.points[i], d.objects[k], pairFloors(d, lb, i, k)).signed_distance_m);
+                                  -pairGeometry(d, state, d.points[i], d.objects[k], d.bounds[k], pairFloors(d, lb, i, k)).signed_distance_m);
+    forEachNearHandHandPair(d, state, [&](size_t i, const HandSolid& solid, const double* floors) {
+      energy += elasticEnergy(d.options.law, solid.placed.spec.material.stiffness_N_per_m,
+                              -pairGeometry(d, state, d.points[i], solid.placed, solid.bound, floors).signed_distance_m);
+    });
     return energy;
   }
 
@@ -313,6 +393,48 @@ void groupPoints(ContactModel::Data& d) {
   d.body_groups = groupPoints(d.points, INFINITY, body_of_point);
   d.groups = groupPoints(d.points, kGroupCell_m, d.group_of_point);
   for (size_t i = 0; i < d.points.size(); ++i) d.groups[static_cast<size_t>(d.group_of_point[i])].body_group = body_of_point[i];
+  d.cells_of_body.assign(d.body_groups.size(), {});
+  for (size_t g = 0; g < d.groups.size(); ++g) d.cells_of_body[static_cast<size_t>(d.groups[g].body_group)].push_back(static_cast<int>(g));
+  d.points_of_cell.assign(d.groups.size(), {});
+  for (size_t i = 0; i < d.points.size(); ++i) d.points_of_cell[static_cast<size_t>(d.group_of_point[i])].push_back(static_cast<int>(i));
+}
+
+// Data::hand_solids: every link with collision shapes, with the points that may touch it.
+void addHandSolids(const HandModel& model, ContactModel::Data& d) {
+  const HandHandOptions& o = d.options.hand_hand;
+  if (o.min_joints_apart < 1)
+    throw std::invalid_argument("hand-hand contact: min_joints_apart must be >= 1, got " + std::to_string(o.min_joints_apart));
+  for (const auto& [a, b] : o.excluded)
+    for (const std::string& l : {a, b})
+      if (model.description().findLink(l) < 0)
+        throw std::invalid_argument("hand-hand contact: excluded pair (" + a + ", " + b + "): no link '" + l + "' in " +
+                                    model.description().source);
+  std::vector<int> body_of_point;
+  groupPoints(d.points, INFINITY, body_of_point);
+  for (const LinkSpec& l : model.description().links) {
+    if (l.collisions.empty()) continue;
+    HandSolid solid;
+    solid.link = l.name;
+    solid.placed.spec = linkCollisionSolid(model.description(), l.name, o.material);
+    validateObject(solid.placed.spec);
+    const LinkInfo& info = model.link(l.name);
+    solid.placed.mobod = info.mobod;
+    solid.placed.X_BO = info.X_BL;
+    solid.bound = objectBound(solid.placed.spec);
+    solid.allowed.assign(d.points.size(), 0);
+    std::set<int> bodies;
+    for (size_t i = 0; i < d.points.size(); ++i) {
+      const ResolvedPoint& pt = d.points[i];
+      if (mobilizersBetween(model.matter(), pt.mobod, info.mobod) < o.min_joints_apart ||
+          handHandExcluded(o, pt.spec.link, l.name))
+        continue;
+      solid.allowed[i] = 1;
+      solid.points.push_back(static_cast<int>(i));
+      bodies.insert(body_of_point[i]);
+    }
+    solid.body_groups.assign(bodies.begin(), bodies.end());
+    if (!solid.points.empty()) d.hand_solids.push_back(std::move(solid));
+  }
 }
 
 }  // namespace
@@ -361,6 +483,7 @@ ContactModel::ContactModel(HandModel& model, const std::vector<ContactObjectSpec
   for (const ContactObjectSpec& o : objects) data_->objects.push_back(placeObject(model, o));
   for (const ContactObjectSpec& o : objects) data_->bounds.push_back(objectBound(o));
   groupPoints(*data_);
+  if (options.hand_hand.enabled) addHandSolids(model, *data_);
   SimTK::Force::Custom(model.forces(), new ContactForceImpl(data_, model.forces()));
 }
 
@@ -374,7 +497,8 @@ std::vector<double> ContactModel::signedDistances(const SimTK::State& state) con
   std::vector<double> out;
   out.reserve(numPairs());
   for (const ResolvedPoint& pt : data_->points)
-    for (const PlacedObject& obj : data_->objects) out.push_back(pairGeometry(*data_, state, pt, obj).signed_distance_m);
+    for (size_t k = 0; k < data_->objects.size(); ++k)
+      out.push_back(pairGeometry(*data_, state, pt, data_->objects[k], data_->bounds[k]).signed_distance_m);
   return out;
 }
 
@@ -384,9 +508,10 @@ std::vector<ContactReport> ContactModel::report(const SimTK::State& state) const
   const ModeVector& mode = modes(*data_, state);
   int pair = 0;
   for (const ResolvedPoint& pt : data_->points) {
-    for (const PlacedObject& obj : data_->objects) {
+    for (size_t k = 0; k < data_->objects.size(); ++k) {
+      const PlacedObject& obj = data_->objects[k];
       const int m = mode[pair++];
-      const PairForce f = pairForce(*data_, state, pt, obj, m);
+      const PairForce f = pairForce(*data_, state, pt, obj, data_->bounds[k], m);
       ContactReport r;
       r.point = pt.spec.name;
       r.object = obj.spec.name;
@@ -404,6 +529,33 @@ std::vector<ContactReport> ContactModel::report(const SimTK::State& state) const
   return out;
 }
 
+std::vector<ContactReport> ContactModel::handHandReport(const SimTK::State& state) const {
+  std::vector<ContactReport> out;
+  forEachNearHandHandPair(*data_, state, [&](size_t i, const HandSolid& solid, const double* floors) {
+    const PairForce f = handHandForce(*data_, state, i, solid, floors);
+    if (!(f.geom.signed_distance_m < 0)) return;
+    ContactReport r;
+    r.point = data_->points[i].spec.name;
+    r.object = solid.placed.spec.name;
+    r.active = true;
+    r.penetration_m = -f.geom.signed_distance_m;
+    r.penetration_rate_m_per_s = f.delta_dot;
+    r.normal_force_N = f.Fn;
+    r.tangential_force_W = f.F_t_W;
+    r.F_Hand_W = f.Fn * SimTK::Vec3(f.geom.n_W) + f.F_t_W;
+    r.p_WContact = f.geom.p_WContact;
+    r.n_W = SimTK::Vec3(f.geom.n_W);
+    out.push_back(r);
+  });
+  return out;
+}
+
+int ContactModel::numHandHandPairs() const {
+  size_t n = 0;
+  for (const HandSolid& s : data_->hand_solids) n += s.points.size();
+  return static_cast<int>(n);
+}
+
 std::vector<double> ContactModel::normalForces(const SimTK::State& state) const {
   std::vector<double> out;
   out.reserve(numPairs());
@@ -414,7 +566,7 @@ std::vector<double> ContactModel::normalForces(const SimTK::State& state) const 
     for (size_t k = 0; k < data_->objects.size(); ++k, ++pair)
       out.push_back(mode[pair] != kOn && pairLowerBound(*data_, lb, i, k) > 0
                         ? 0.0
-                        : pairForce(*data_, state, data_->points[i], data_->objects[k], mode[pair], pairFloors(*data_, lb, i, k)).Fn);
+                        : pairForce(*data_, state, data_->points[i], data_->objects[k], data_->bounds[k], mode[pair], pairFloors(*data_, lb, i, k)).Fn);
   return out;
 }
 
@@ -430,6 +582,15 @@ void ContactModel::checkInitialState(const SimTK::State& state) const {
                                   std::to_string(data_->options.initial_penetration_tolerance_m) + " m)");
     }
   }
+  forEachNearHandHandPair(*data_, state, [&](size_t i, const HandSolid& solid, const double* floors) {
+    const double depth_m = -pairGeometry(*data_, state, data_->points[i], solid.placed, solid.bound, floors).signed_distance_m;
+    if (depth_m > data_->options.initial_penetration_tolerance_m)
+      throw std::invalid_argument("hand-hand contact: contact point '" + data_->points[i].spec.name + "' (link '" +
+                                  data_->points[i].spec.link + "') penetrates link '" + solid.link + "' by " +
+                                  std::to_string(depth_m) + " m at t0 (tolerance " +
+                                  std::to_string(data_->options.initial_penetration_tolerance_m) +
+                                  " m): start the links apart or exclude the pair (contact_model.hand_hand.exclude)");
+  });
 }
 
 double ContactModel::dissipatedEnergy(const SimTK::State& state) const {
@@ -472,7 +633,7 @@ void eventValues(const ContactModel::Data& d, const SimTK::State& state, double*
       const double bound = pairLowerBound(d, lb, i, k);
       g[pair] = bound > kEventExactMargin_m
                     ? bound
-                    : pairGeometry(d, state, d.points[i], d.objects[k], pairFloors(d, lb, i, k)).signed_distance_m;
+                    : pairGeometry(d, state, d.points[i], d.objects[k], d.bounds[k], pairFloors(d, lb, i, k)).signed_distance_m;
     }
 }
 

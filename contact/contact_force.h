@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "contact/contact_object.h"
+#include "contact/hand_hand_contact.h"
 #include "contact/spring_damper.h"
 #include "model/hand_model.h"
 #include "model/simbody.h"
@@ -46,6 +47,9 @@ struct ContactOptions {
   /// Skip the pairs whose bound proves them apart and evaluate only a union's parts that
   /// can be nearest (contact/broad_phase.h): the same forces; false is the brute force.
   bool broad_phase = true;
+  /// Contact between the hand's own links (contact/hand_hand_contact.h); off by default.
+  /// Its pairs are not switching functions: λ follows the sign of δ (Auto mode).
+  HandHandOptions hand_hand;
 };
 
 /// One point-object pair at one instant.
@@ -113,7 +117,8 @@ class ContactModel {
   std::vector<ContactReport> report(const SimTK::State& state) const;
 
   /// Before a run: throws std::invalid_argument naming the point and the
-  /// object if any point penetrates deeper than initial_penetration_tolerance_m.
+  /// object if any point penetrates deeper than initial_penetration_tolerance_m,
+  /// and the two links if a hand-hand pair does.
   void checkInitialState(const SimTK::State& state) const;
 
   /// ∫ Σ [(Fn - F_el) δ̇ - F_t · v_t] dt (J): energy removed by contact damping,
@@ -122,7 +127,8 @@ class ContactModel {
 
   /// f = Jᵀ F_hand (nu entries, N·m or N per mobility): the generalized
   /// forces of the contact forces on the hand alone (the objects' reactions
-  /// left out), i.e. the joint torques a contact produces; 0 in free motion.
+  /// left out; both sides of a hand-hand contact kept), i.e. the joint torques a
+  /// contact produces; 0 in free motion.
   /// State realized to Velocity.
   SimTK::Vector handGeneralizedForces(const SimTK::State& state) const;
 
@@ -151,6 +157,14 @@ class ContactModel {
   /// paper's unclamped law just before release). CVODE only; the Simbody
   /// integrators see the samples alone.
   EventFunctions eventFunctionsWithForceMonitor(std::function<void(double t_s, int pair, double fn_N)> on_force) const;
+
+  /// The hand-hand pairs in contact (δ > 0), object "link:<link>": the link whose solid
+  /// the point penetrates; F_Hand_W acts on the point's link, −F_Hand_W on that one. Empty
+  /// unless options.hand_hand.enabled. State realized to Velocity.
+  std::vector<ContactReport> handHandReport(const SimTK::State& state) const;
+
+  /// The number of (point, link solid) pairs hand-hand contact tests (0 when off).
+  int numHandHandPairs() const;
 
   /// Normal force Fn of every pair (N, the law's value in the pair's current
   /// mode: may be < 0 for the paper's unclamped law); state realized to Velocity.

@@ -12,6 +12,7 @@
 #include "experiments/experiment.h"
 #include "experiments/kinds.h"
 #include "model/yaml_input_check.h"
+#include "model/units.h"
 
 namespace handsim {
 
@@ -29,8 +30,6 @@ int editDistance(const std::string& a, const std::string& b) {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
-constexpr double kMm = 1e-3;
 
 // ---- the shared sections, each key declared once ----
 
@@ -198,6 +197,23 @@ Section<ContactSamplingConfig> contactPointsSection() {
   return s;
 }
 
+Section<HandHandConfig> handHandSection() {
+  using H = HandHandConfig;
+  Section<LinkPairConfig> pair;
+  pair.text("link1", &LinkPairConfig::link1).text("link2", &LinkPairConfig::link2);
+  pair.validate([](const ConfigReader& r, const YAML::Node& n, const std::string& p, LinkPairConfig& c) {
+    if (c.link1.empty() || c.link2.empty()) r.fail(n, p, "needs link1 and link2: the two links never tested");
+  });
+  Section<H> s;
+  s.flag("enabled", &H::enabled, true)
+      .num("stiffness_N_per_m", &H::stiffness_N_per_m, 1e5, Check::Positive)
+      .num("damping_N_s_per_m", &H::damping_N_s_per_m, 0, Check::NonNegative)
+      .num("mu", &H::mu, 0.5, Check::NonNegative)
+      .integer("min_joints_apart", &H::min_joints_apart, 2, 1, 64)
+      .list("exclude", &H::exclude, pair);
+  return s;
+}
+
 Section<ContactModelConfig> contactModelSection() {
   using M = ContactModelConfig;
   Section<M> s;
@@ -206,7 +222,8 @@ Section<ContactModelConfig> contactModelSection() {
       .num("hc_c_s_per_m", &M::hc_c_s_per_m, 0, Check::NonNegative)
       .flag("friction", &M::friction, true)
       .num("transition_velocity_m_per_s", &M::transition_velocity_m_per_s, 1e-3, Check::Positive)
-      .flag("broad_phase", &M::broad_phase, true);
+      .flag("broad_phase", &M::broad_phase, true)
+      .optSub("hand_hand", &M::hand_hand, handHandSection());
   return s;
 }
 

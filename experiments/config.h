@@ -102,6 +102,22 @@ struct ControllerConfig {
   double adaptation_deadband_m = 1e-6;      ///< adaptive: δ0 (config: adaptation_deadband_mm)
 };
 
+/// A link pair that hand-hand contact never tests (`contact_model.hand_hand.exclude`).
+struct LinkPairConfig {
+  std::string link1, link2;
+};
+
+/// Contact between the hand's own links (`contact_model.hand_hand`; absent: off), for
+/// links min_joints_apart or more mobilizers apart (contact/hand_hand_contact.h).
+struct HandHandConfig {
+  bool enabled = true;
+  double stiffness_N_per_m = 1e5;   ///< Ke of a hand-on-hand pair
+  double damping_N_s_per_m = 0;     ///< Be
+  double mu = 0.5;                  ///< Coulomb, static = sliding
+  int min_joints_apart = 2;
+  std::vector<LinkPairConfig> exclude;
+};
+
 /// The contact law shared by all objects and kinds.
 struct ContactModelConfig {
   std::string law = "linear_clamped";  ///< linear (eq. 11, may pull) | linear_clamped | hunt_crossley
@@ -110,6 +126,7 @@ struct ContactModelConfig {
   bool friction = true;
   double transition_velocity_m_per_s = 1e-3;  ///< regularised Coulomb
   bool broad_phase = true;          ///< cull pairs proved apart (false: brute force, for comparison)
+  std::optional<HandHandConfig> hand_hand;
 };
 
 /// An explicit contact point (or sphere) on a link (`contacts:` list).

@@ -9,13 +9,12 @@
 #include "contact/contact_object.h"
 #include "contact/convex_mesh.h"
 #include "experiments/config_schema.h"
+#include "model/units.h"
 
 namespace handsim {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
-constexpr double kMm = 1e-3;
 
 SimTK::Vec3 vec(const Vec3d& v) { return {v[0], v[1], v[2]}; }
 

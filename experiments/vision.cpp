@@ -6,13 +6,12 @@
 #include "control/simulated_annealing.h"
 #include "experiments/kinds/common.h"
 #include "experiments/object_config.h"
+#include "model/units.h"
 
 namespace handsim {
 
 namespace {
 
-constexpr double kMm = 1e-3;
-constexpr double kDeg = M_PI / 180;
 
 // Model features of one solid in its own frame: box corners, cylinder rims (4 per rim).
 void shapeFeatures(const std::string& shape, const Vec3d& size_m, double radius_m, double length_m,

@@ -9,13 +9,12 @@
 #include <stdexcept>
 
 #include "model/yaml_input_check.h"
+#include "model/units.h"
 
 namespace handsim {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
-constexpr double kMm = 1e-3;
 constexpr double kRangeTol_rad = 1e-12;
 
 const char* const kJointNames[4] = {"metacarpal", "proximal", "distal", "abduction"};

@@ -1,4 +1,5 @@
 #include "model/telemanipulation.h"
+#include "model/units.h"
 
 #include <algorithm>
 #include <boost/math/tools/minima.hpp>
@@ -10,7 +11,6 @@ namespace handsim {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
 constexpr double kScanStep_rad = 0.5 * kDeg;   // coarse scan of the path for the nearest-point bracket
 constexpr double kEndTol_rad = 1e-9;           // a projection this close to θF2 = 0 / max is a path end
 constexpr int kGaussNewtonIterations = 50;

@@ -11,12 +11,12 @@
 #include "control/finger_ik.h"
 #include "model/model_error.h"
 #include "tests/test_util.h"
+#include "model/units.h"
 
 using namespace handsim;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
 constexpr double kReadTol = 1e-12;  // numbers read back from the URDF text (17 digits)
 constexpr double kFkTol_m = 1e-12;  // FK: a few hundred flops on 0.1 m lengths
 constexpr int kSamples = 500;

@@ -18,6 +18,7 @@
 
 #include "model/planar_dynamics.h"
 #include "model/urdf_loader.h"
+#include "model/units.h"
 
 using namespace handsim;
 
@@ -28,7 +29,6 @@ constexpr double kConstraintTol = 1e-12;
 constexpr double kClosedFormTol_rad = 1e-6;   // acceptance bound: max deviation over 2 s
 constexpr double kTableIITol_deg = 0.01;      // acceptance bound on the Table II targets
 constexpr double kSample_s = 1e-3;
-constexpr double kDeg = M_PI / 180;
 
 std::string hand(const std::string& f) { return std::string(HANDSIM_SOURCE_DIR) + "/model/hands/" + f; }
 

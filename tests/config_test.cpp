@@ -259,3 +259,28 @@ TEST(Config, ComplexYamlKeysAreRefusedWithFileAndLine) {
     EXPECT_NE(msg.find("config_test_tmp.yaml:"), std::string::npos) << msg;
   }
 }
+
+// contact_model.hand_hand: absent is off and records nothing (shipped outputs unchanged);
+// present, its defaults are recorded; an incomplete exclude pair names its key.
+TEST(Config, HandHandContactIsOptInAndChecked) {
+  {
+    TempConfig c(kHand);
+    const Config cfg = loadConfig(c.path);
+    EXPECT_FALSE(cfg.contact_model.hand_hand.has_value());
+    EXPECT_EQ(configToJson(cfg).find("hand_hand"), std::string::npos);
+  }
+  {
+    TempConfig c(kHand + "contact_model:\n  hand_hand: {exclude: [{link1: a, link2: b}]}\n");
+    const Config cfg = loadConfig(c.path);
+    ASSERT_TRUE(cfg.contact_model.hand_hand.has_value());
+    EXPECT_TRUE(cfg.contact_model.hand_hand->enabled);
+    EXPECT_EQ(cfg.contact_model.hand_hand->min_joints_apart, 2);
+    ASSERT_EQ(cfg.contact_model.hand_hand->exclude.size(), 1u);
+    EXPECT_EQ(cfg.contact_model.hand_hand->exclude[0].link2, "b");
+    EXPECT_NE(configToJson(cfg).find("\"stiffness_N_per_m\": 100000"), std::string::npos) << configToJson(cfg);
+  }
+  const std::string half = errorOf(kHand + "contact_model:\n  hand_hand:\n    exclude:\n      - {link1: a}\n");
+  EXPECT_NE(half.find("contact_model.hand_hand.exclude.0"), std::string::npos) << half;
+  const std::string apart = errorOf(kHand + "contact_model:\n  hand_hand: {min_joints_apart: 0}\n");
+  EXPECT_NE(apart.find("contact_model.hand_hand.min_joints_apart"), std::string::npos) << apart;
+}

@@ -8,13 +8,13 @@
 #include <fstream>
 
 #include "tests/test_util.h"
+#include "model/units.h"
 
 using namespace handsim;
 
 namespace {
 
 constexpr double kFkTol_m = 1e-14;
-constexpr double kDeg = M_PI / 180;
 
 // Oracle: T = Trans(r) · Rz(-θa) · Rx(θm) · Ty(lm) · Rx(θp) · Ty(lp) · Rx(θd) · Ty(ld), tip = T · 0.
 // (abduction turns the finger's +y toward +x; flexion about the finger's lateral axis toward +z)

@@ -8,13 +8,12 @@
 #include <sstream>
 
 #include "tests/test_util.h"
+#include "model/units.h"
 
 using namespace handsim;
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
-constexpr double kMm = 1e-3;
 constexpr double kFkTol_m = 1e-9;              // mapping then Barrett FK lands on the target
 constexpr double kCircleBound_m = 1.0 * kMm;   // [Telemanip] sec. III-C: "error less than one millimeter"
 // "Ends" of the path: the first and last 10° of proximal travel (θF2 in [0, 10°) and (130°, 140°]),

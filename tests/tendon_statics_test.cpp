@@ -6,6 +6,7 @@
 
 #include "model/urdf_loader.h"
 #include "tests/test_util.h"
+#include "model/units.h"
 
 using namespace handsim;
 
@@ -13,7 +14,6 @@ namespace {
 
 constexpr double kBalanceRelTol = 1e-12;   // moment balances, relative to the largest term
 constexpr double kVirtualWorkTol = 1e-9;   // closed form vs Jacobian-transpose solve, relative to |f|∞
-constexpr double kDeg = M_PI / 180;
 
 // Independent statics: planar chain with base direction phi0; phalanx i at absolute angle
 // φi = phi0 + θ1 + ... + θi, contact ci = oi + ri ei; the finger pushes the object along the

@@ -34,6 +34,8 @@
 # With the broad phase (contact/broad_phase.h, the default): 19.7 s wall, every
 # output file byte for byte the brute force's (contact_model.broad_phase: false);
 # bench/real_assets.sh measures both and the MuJoCo twin.
+# Hand-hand contact (contact_model.hand_hand, 116,580 sphere-link pairs) adds
+# ~7 s; the fingers do not meet here, and the grasp is the same to every digit.
 # Run: handsim run experiments/configs/leap_grasp_mug.yaml --plot
 # Degrees and millimetres here, SI inside.
 kind: grasp
@@ -55,6 +57,9 @@ objects:
     stiffness_N_per_m: 20000      # per contact sphere (as barrett_grasp_cylinder.yaml)
     damping_N_s_per_m: 20
     fixed: true                   # GraspIt!: the object stays fixed
+contact_model:
+  hand_hand: {}                   # links two or more joints apart push each other apart
+                                  # (contact/hand_hand_contact.h; defaults: 1e5 N/m, mu 0.5)
 contact_points:                   # spheres on every face of every link's collision shapes
   links: []                       # empty: every link with collision geometry (17 links)
   spacing_mm: 6

@@ -17,6 +17,7 @@
 #include "experiments/object_config.h"
 #include "experiments/vision.h"
 #include "model/puma560.h"
+#include "model/units.h"
 
 using nlohmann::ordered_json;
 
@@ -24,8 +25,6 @@ namespace handsim {
 
 namespace {
 
-constexpr double kMm = 1e-3;
-constexpr double kDeg = M_PI / 180;
 constexpr double kTableSlack_m = 1e-3;  // a hand box may reach this far below the table top
 
 struct PoseConfig {

@@ -57,6 +57,13 @@ ContactOptions contactOptions(const ContactModelConfig& m) {
   co.friction = m.friction;
   co.friction_transition_velocity_m_per_s = m.transition_velocity_m_per_s;
   co.broad_phase = m.broad_phase;
+  if (m.hand_hand && m.hand_hand->enabled) {
+    const HandHandConfig& h = *m.hand_hand;
+    co.hand_hand.enabled = true;
+    co.hand_hand.material = {"hand", h.stiffness_N_per_m, h.damping_N_s_per_m, h.mu, h.mu};
+    co.hand_hand.min_joints_apart = h.min_joints_apart;
+    for (const LinkPairConfig& p : h.exclude) co.hand_hand.excluded.emplace_back(p.link1, p.link2);
+  }
   return co;
 }
 

@@ -14,6 +14,7 @@
 #include "experiments/experiment.h"
 #include "experiments/kinds/common.h"
 #include "experiments/kinds/grip.h"
+#include "model/units.h"
 
 using nlohmann::ordered_json;
 
@@ -21,7 +22,6 @@ namespace handsim {
 
 namespace {
 
-constexpr double kDeg = M_PI / 180;
 
 struct GraspMaterials {
   std::string table;                                  ///< friction table (default contact/materials.yaml)
@@ -448,6 +448,16 @@ void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
                  {"min_facet_margin", numberOrNull(q.min_facet_margin)}, {"num_contacts", qj["contacts"].size()},
                  {"links_in_contact", links.size()}, {"breakaways", breakaways}, {"first_breakaway_s", numberOrNull(first)}};
   out.meta["contact_points"] = contacts->numPoints();
+  if (contacts->numHandHandPairs() > 0) {
+    // hand-hand contact at the end: pairs in contact, the deepest, the total normal force
+    double deepest_m = 0, fn_N = 0;
+    const std::vector<ContactReport> hh = contacts->handHandReport(s);
+    for (const ContactReport& r : hh) deepest_m = std::max(deepest_m, r.penetration_m), fn_N += r.normal_force_N;
+    out.metrics["hand_hand_contacts"] = hh.size();
+    out.metrics["hand_hand_max_penetration_mm"] = deepest_m / kMm;
+    out.metrics["hand_hand_fn_N"] = fn_N;
+    out.meta["hand_hand_pairs"] = contacts->numHandHandPairs();
+  }
   if (grip) {
     // grip force: each finger's final normal force and the internal-force split of the contact forces
     const std::vector<double> F = grip->normalForces(s), tau = grip->torques(s);

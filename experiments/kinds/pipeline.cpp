@@ -14,6 +14,7 @@
 #include "experiments/object_config.h"
 #include "experiments/runner.h"
 #include "experiments/vision.h"
+#include "model/units.h"
 
 using nlohmann::ordered_json;
 
@@ -21,8 +22,6 @@ namespace handsim {
 
 namespace {
 
-constexpr double kMm = 1e-3;
-constexpr double kDeg = M_PI / 180;
 
 struct PipelineConfig : KindConfig {
   std::string plan_config;   ///< a kind plan config (object geometry, planner, plan.execute)

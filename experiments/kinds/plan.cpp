@@ -18,6 +18,7 @@
 #include "experiments/runner.h"
 #include "experiments/terminal_progress.h"
 #include "experiments/stop_signal.h"
+#include "model/units.h"
 
 using nlohmann::ordered_json;
 
@@ -25,8 +26,6 @@ namespace handsim {
 
 namespace {
 
-constexpr double kMm = 1e-3;
-constexpr double kDeg = M_PI / 180;
 // closing: joint step (revolute, prismatic), and the distance at which a virtual contact touches / counts as a contact
 constexpr double kCloseStep_rad = 0.25 * kDeg;
 constexpr double kCloseStep_m = 0.25e-3;

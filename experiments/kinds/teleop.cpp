@@ -10,6 +10,7 @@
 #include "model/barrett_urdf.h"
 #include "model/human_hand.h"
 #include "model/model_error.h"
+#include "model/units.h"
 
 using nlohmann::ordered_json;
 
@@ -17,7 +18,6 @@ namespace handsim {
 
 namespace {
 
-constexpr double kMm = 1e-3;
 constexpr BarrettFinger kFingers[3] = {BarrettFinger::F1, BarrettFinger::F2, BarrettFinger::F3};
 const char* kFingerKey[3] = {"f1", "f2", "f3"};
 

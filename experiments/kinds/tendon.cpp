@@ -9,6 +9,7 @@
 #include "experiments/config_schema.h"
 #include "experiments/experiment.h"
 #include "experiments/kinds/common.h"
+#include "model/units.h"
 
 using nlohmann::ordered_json;
 
@@ -16,7 +17,6 @@ namespace handsim {
 
 namespace {
 
-constexpr double kMm = 1e-3;
 
 struct TensionConfig {
   double from_N = 0, to_N = 20, start_s = 0, ramp_s = 0.5;
