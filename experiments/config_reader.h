@@ -8,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <map>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -75,28 +74,6 @@ class ConfigReader {
     return n ? number(n, join(path, key)) : def;
   }
 
-  double positive(const YAML::Node& parent, const std::string& path, const std::string& key, double def) const {
-    const double v = number(parent, path, key, def);
-    if (!(v > 0)) fail(parent[key], join(path, key), "must be > 0");
-    return v;
-  }
-
-  double nonNegative(const YAML::Node& parent, const std::string& path, const std::string& key, double def) const {
-    const double v = number(parent, path, key, def);
-    if (!(v >= 0)) fail(parent[key], join(path, key), "must be >= 0");
-    return v;
-  }
-
-  bool boolean(const YAML::Node& parent, const std::string& path, const std::string& key, bool def) const {
-    const YAML::Node n = parent[key];
-    if (!n) return def;
-    try {
-      return n.as<bool>();
-    } catch (const YAML::Exception&) {
-      fail(n, join(path, key), "expected true or false, got '" + n.Scalar() + "'");
-    }
-  }
-
   std::string string(const YAML::Node& parent, const std::string& path, const std::string& key,
                      const std::string& def) const {
     const YAML::Node n = parent[key];
@@ -116,50 +93,6 @@ class ConfigReader {
     return v;
   }
 
-  Vec3d vec3(const YAML::Node& parent, const std::string& path, const std::string& key, Vec3d def,
-             double scale) const {
-    const YAML::Node n = parent[key];
-    if (!n) return def;
-    if (!n.IsSequence() || n.size() != 3) fail(n, join(path, key), "expected a list of 3 numbers");
-    Vec3d v;
-    for (int i = 0; i < 3; ++i) v[i] = scale * number(n[i], join(path, key) + "[" + std::to_string(i) + "]");
-    return v;
-  }
-
-  std::map<std::string, double> numberMap(const YAML::Node& parent, const std::string& path, const std::string& key,
-                                          double scale) const {
-    std::map<std::string, double> out;
-    const YAML::Node n = parent[key];
-    if (!n) return out;
-    if (!n.IsMap()) fail(n, join(path, key), "expected a mapping joint: value");
-    for (const auto& kv : n) {
-      const std::string name = keyName(kv.first, join(path, key));
-      out[name] = scale * number(kv.second, join(path, key) + "." + name);
-    }
-    return out;
-  }
-
-  std::vector<std::string> strings(const YAML::Node& parent, const std::string& path, const std::string& key) const {
-    std::vector<std::string> out;
-    const YAML::Node n = parent[key];
-    if (!n) return out;
-    if (!n.IsSequence()) fail(n, join(path, key), "expected a list of names");
-    for (const auto& e : n) {
-      if (!e.IsScalar() || e.Scalar().empty()) fail(e, join(path, key), "expected a non-empty name");
-      out.push_back(e.Scalar());
-    }
-    return out;
-  }
-
-  PerJoint perJoint(const YAML::Node& parent, const std::string& path, const std::string& key) const {
-    PerJoint pj;
-    const YAML::Node n = parent[key];
-    if (!n) return pj;
-    if (n.IsScalar()) pj.all = number(n, join(path, key));
-    else pj.by_joint = numberMap(parent, path, key, 1.0);
-    return pj;
-  }
-
   /// A file path, relative paths resolved against the config's folder; must exist.
   std::string resolveFile(const YAML::Node& n, const std::string& key) const {
     if (!n || !n.IsScalar()) fail(n, key, "expected a file path");
@@ -169,12 +102,6 @@ class ConfigReader {
     if (!std::filesystem::exists(p, ec))
       fail(n, key, "file not found: " + p.string() + " (relative paths are resolved against the config's folder)");
     return std::filesystem::weakly_canonical(p).string();
-  }
-
-  std::string resolvePath(const YAML::Node& parent, const std::string& path, const std::string& key) const {
-    const YAML::Node n = parent[key];
-    if (!n || !n.IsScalar()) fail(parent, join(path, key), "required: a file path");
-    return resolveFile(n, join(path, key));
   }
 
  private:

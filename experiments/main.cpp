@@ -282,12 +282,6 @@ int main(int argc, char** argv) {
           "TIME"));
   view_cmd->add_flag("--mp4", a.view_mp4, "Also render DIR/view.mp4 (6 s, up to 150 frames; headless Chromium + ffmpeg)");
   // The per-kind programs of earlier releases: `run` does them all now.
-  CLI::App* old_cmds[3];
-  const char* old_names[3] = {"grasp", "teleop", "tendon"};
-  for (int k = 0; k < 3; ++k) {
-    old_cmds[k] = app.add_subcommand(old_names[k], std::string("Removed: use `handsim run CONFIG` with `kind: ") + old_names[k] + "`");
-    old_cmds[k]->allow_extras();
-  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::Success& e) {
@@ -297,13 +291,6 @@ int main(int argc, char** argv) {
     return 1;
   }
 
-  for (int k = 0; k < 3; ++k)
-    if (*old_cmds[k]) {
-      std::cerr << "handsim: `handsim " << old_names[k] << "` is gone: put `kind: " << old_names[k]
-                << "` in the config and call `handsim run CONFIG [--out DIR] [--plot]` (or `handsim sweep`); "
-                << "README \"Config schema\" lists the sections\n";
-      return 1;
-    }
   try {
     if (*model_cmd) return doModel(a);
     if (*run_cmd) return doRun(a);
