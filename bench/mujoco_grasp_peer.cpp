@@ -515,7 +515,7 @@ Result runHandsim(const handsim::Config& cfg, int reps) {
   for (int rep = 0; rep < reps; ++rep) {
     run = cfg.experiment->build(cfg);
     handsim::SimulationOptions so;
-    so.integrator = cfg.integrator.name;
+    so.integrator = handsim::integratorFromName(cfg.integrator.name);
     so.accuracy = cfg.integrator.accuracy;
     so.t_final_s = run->finalTime(cfg);
     so.sample_dt_s = cfg.sample_interval_s;

@@ -76,7 +76,7 @@ std::unique_ptr<Scenario> build(const HandDescription& desc, double Ke) {
 
 SimulationOptions options(const std::string& integrator, double accuracy, double t_final, double dt, const Scenario& sc) {
   SimulationOptions o;
-  o.integrator = integrator;
+  o.integrator = integratorFromName(integrator);
   o.accuracy = accuracy;
   o.t_final_s = t_final;
   o.sample_dt_s = dt;

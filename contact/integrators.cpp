@@ -46,7 +46,6 @@ std::vector<double> sampleTimes(double t0, double tf, double dt) {
 }
 
 void validateOptions(const HandModel& model, const SimTK::State& state, const SimulationOptions& o) {
-  integratorFromName(o.integrator);
   if (!model.finalized()) throw std::invalid_argument("simulate: HandModel not finalized");
   if (!(o.sample_dt_s > 0)) throw std::invalid_argument("simulate: sample_dt_s must be > 0");
   if (!(o.t_final_s >= state.getTime())) throw std::invalid_argument("simulate: t_final_s must be >= the state's time");
@@ -412,7 +411,7 @@ SimulationResult simulate(const HandModel& model, SimTK::State& state, const Sim
                           const SampleCallback& on_sample) {
   validateOptions(model, state, options);
   const auto start = std::chrono::steady_clock::now();
-  const IntegratorKind kind = integratorFromName(options.integrator);
+  const IntegratorKind kind = options.integrator;
   SimulationResult res = kind == IntegratorKind::Cvode ? runCvode(model, state, options, on_sample)
                                                        : runSimbody(model, state, options, on_sample, kind);
   res.stats.wall_time_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

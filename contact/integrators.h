@@ -23,7 +23,7 @@ IntegratorKind integratorFromName(const std::string& name);
 const char* integratorName(IntegratorKind kind);
 
 struct SimulationOptions {
-  std::string integrator = "cvode";
+  IntegratorKind integrator = IntegratorKind::Cvode;
   double t_final_s = 1;
   double sample_dt_s = 1e-3;           ///< samples at t0 + k dt <= t_final (and t0)
   /// Simbody: setAccuracy(accuracy). CVODE: rtol = accuracy, atol = accuracy * abs_tolerance_scale.

@@ -114,7 +114,7 @@ ordered_json integratorJson(const Config& cfg, const IntegratorStats& st) {
 
 SimulationOptions simulationOptions(const Config& cfg, ExperimentRun& run) {
   SimulationOptions so;
-  so.integrator = cfg.integrator.name;
+  so.integrator = integratorFromName(cfg.integrator.name);
   so.accuracy = cfg.integrator.accuracy;
   so.abs_tolerance_scale = cfg.integrator.abs_tolerance_scale;
   so.t_final_s = run.finalTime(cfg);

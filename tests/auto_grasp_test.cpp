@@ -26,7 +26,7 @@ constexpr double kCouplingTolRad = 1e-6;
 
 SimulationOptions cvodeOptions(double t_final, const EventFunctions& ev) {
   SimulationOptions so;
-  so.integrator = "cvode";
+  so.integrator = IntegratorKind::Cvode;
   so.t_final_s = t_final;
   so.sample_dt_s = 0.01;
   so.accuracy = 1e-6;

@@ -126,7 +126,7 @@ SwingRun runSwing(double Be, bool clamp) {
   run.ke0 = model.system().calcKineticEnergy(s);
   const double e0 = model.system().calcEnergy(s);
   SimulationOptions sim;
-  sim.integrator = "cvode";
+  sim.integrator = IntegratorKind::Cvode;
   sim.t_final_s = 0.4;
   sim.sample_dt_s = 1e-3;
   sim.accuracy = kTightAccuracy;

@@ -52,7 +52,7 @@ PushRun runPush(const std::string& integrator, double Ke, double t_final, double
   setPlanarState(model, s, Eigen::Vector2d(-0.3, 0.6), Eigen::Vector2d(0, 0));
   contact.checkInitialState(s);
   SimulationOptions sim;
-  sim.integrator = integrator;
+  sim.integrator = integratorFromName(integrator);
   sim.t_final_s = t_final;
   sim.sample_dt_s = 0.01;
   sim.accuracy = accuracy;
@@ -91,7 +91,7 @@ TEST(Integrators, CvodeLocatesContactOnsetAtTheAnalyticTime) {
   SimTK::State s = model.makeState();
   setPlanarState(model, s, Eigen::Vector2d(0, 0), Eigen::Vector2d(omega, 0));
   SimulationOptions sim;
-  sim.integrator = "cvode";
+  sim.integrator = IntegratorKind::Cvode;
   sim.t_final_s = 0.5;
   sim.sample_dt_s = 0.05;
   sim.accuracy = 1e-10;
@@ -175,7 +175,7 @@ PeakRun runSliderImpact(const SliderImpact& sc, double sample_dt_s) {
   setActuatedU(model, s, SimTK::Vector(1, sc.v0_m_per_s));
   PeakRun run;
   SimulationOptions sim;
-  sim.integrator = "cvode";
+  sim.integrator = IntegratorKind::Cvode;
   sim.t_final_s = 0.05;
   sim.sample_dt_s = sample_dt_s;
   sim.accuracy = 1e-8;
@@ -272,7 +272,7 @@ TEST(Integrators, CvodeKeepsBarrettMimicCouplings) {
   model.finalize();
   SimTK::State s = model.makeState();
   SimulationOptions sim;
-  sim.integrator = "cvode";
+  sim.integrator = IntegratorKind::Cvode;
   sim.t_final_s = 0.5;
   sim.sample_dt_s = 0.01;
   sim.accuracy = 1e-6;
@@ -315,7 +315,7 @@ TEST(Integrators, NonFiniteForcesEndTheRunAsFailed) {
     model.finalize();
     SimTK::State s = model.makeState();
     SimulationOptions sim;
-    sim.integrator = name;
+    sim.integrator = integratorFromName(name);
     sim.t_final_s = 0.3;
     sim.sample_dt_s = 0.01;
     double last_sample = -1;
@@ -353,7 +353,7 @@ TEST(Integrators, UnsatisfiableConstraintEndsTheRunAsFailedAtTheAnalyticTime) {
     s.updQ()[model.joints()[model.jointIndex("j2")].q_index] = std::acos(1 - L * L / (2 * l * l));
     s.updU()[model.joints()[model.jointIndex("j1")].q_index] = w;
     SimulationOptions sim;
-    sim.integrator = name;
+    sim.integrator = integratorFromName(name);
     sim.t_final_s = 1.0;
     sim.sample_dt_s = 0.01;
     sim.accuracy = 1e-6;
@@ -379,14 +379,13 @@ TEST(Integrators, BadOptionsAreErrors) {
   model.finalize();
   SimTK::State s = model.makeState();
   SimulationOptions sim;
-  sim.integrator = "euler";
   try {
-    simulate(model, s, sim, [](const SimTK::State&) {});
+    integratorFromName("euler");
     FAIL();
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("euler"), std::string::npos);
   }
-  sim.integrator = "cvode";
+  sim.integrator = IntegratorKind::Cvode;
   sim.sample_dt_s = 0;
   try {
     simulate(model, s, sim, [](const SimTK::State&) {});
