@@ -32,20 +32,12 @@ find_package(nlohmann_json 3.2 REQUIRED)  # Debian nlohmann-json3-dev (header-on
 
 include(cmake/handsim_warnings.cmake)
 
-# One library, its parts in the fixed folders. Dependencies flow one way:
-# model <- {control, contact} <- experiments (checked by tests/layering_check.sh).
-file(GLOB HANDSIM_MODEL_SOURCES CONFIGURE_DEPENDS model/*.cpp)
-file(GLOB HANDSIM_CONTROL_SOURCES CONFIGURE_DEPENDS control/*.cpp)
-file(GLOB HANDSIM_CONTACT_SOURCES CONFIGURE_DEPENDS contact/*.cpp)
-file(GLOB HANDSIM_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS experiments/*.cpp experiments/kinds/*.cpp)
-list(FILTER HANDSIM_EXPERIMENTS_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
-
-# CVODE lives in a shared library of its own (contact/sundials/cvode_backend.h):
+# CVODE lives in a shared library of its own (sim/sundials/cvode_backend.h):
 # Debian's libSimTKmath.so exports the old SUNDIALS 2.x bundled with CPodes
 # (N_VNew_Serial, N_VClone, denseGETRF, ...), whose symbols interpose on
 # SUNDIALS 6's when both are linked. Static SUNDIALS archives + --exclude-libs
 # keep SUNDIALS 6 private to this library.
-add_library(handsim_cvode SHARED contact/sundials/cvode_backend.cpp)
+add_library(handsim_cvode SHARED sim/sundials/cvode_backend.cpp)
 target_include_directories(handsim_cvode PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(handsim_cvode PRIVATE
   SUNDIALS::cvode_static SUNDIALS::nvecserial_static
@@ -53,26 +45,49 @@ target_link_libraries(handsim_cvode PRIVATE
 target_link_options(handsim_cvode PRIVATE -Wl,--exclude-libs,ALL)
 handsim_warnings(handsim_cvode)
 
-add_library(handsim STATIC
-  ${HANDSIM_MODEL_SOURCES} ${HANDSIM_CONTROL_SOURCES}
-  ${HANDSIM_CONTACT_SOURCES} ${HANDSIM_EXPERIMENTS_SOURCES})
-target_include_directories(handsim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
-target_compile_options(handsim PUBLIC -UNDEBUG)
-target_compile_definitions(handsim PUBLIC HANDSIM_VERSION="${PROJECT_VERSION}")
+# One static library per layer, each linking only the layers below it (docs/architecture.md;
+# tests/layering_check.sh fails on an include that goes up or sideways):
+#   model <- sim <- {contact, control} ; model <- perception ; all <- experiments <- the CLI
+# `handsim` is the whole library (an interface target over the top layer).
+file(GLOB HANDSIM_MODEL_SOURCES CONFIGURE_DEPENDS model/*.cpp)
+file(GLOB HANDSIM_SIM_SOURCES CONFIGURE_DEPENDS sim/*.cpp)
+file(GLOB HANDSIM_CONTACT_SOURCES CONFIGURE_DEPENDS contact/*.cpp)
+file(GLOB HANDSIM_CONTROL_SOURCES CONFIGURE_DEPENDS control/*.cpp)
+file(GLOB HANDSIM_PERCEPTION_SOURCES CONFIGURE_DEPENDS perception/*.cpp)
+file(GLOB HANDSIM_EXPERIMENTS_SOURCES CONFIGURE_DEPENDS experiments/*.cpp experiments/kinds/*.cpp)
+list(FILTER HANDSIM_EXPERIMENTS_SOURCES EXCLUDE REGEX ".*/main\\.cpp$")
+
+function(handsim_layer name)
+  cmake_parse_arguments(L "" "" "SOURCES;LAYERS;LIBS" ${ARGN})
+  add_library(handsim_${name} STATIC ${L_SOURCES})
+  target_include_directories(handsim_${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${Simbody_INCLUDE_DIR})
+  target_compile_options(handsim_${name} PUBLIC -UNDEBUG)
+  target_compile_definitions(handsim_${name} PUBLIC HANDSIM_VERSION="${PROJECT_VERSION}")
+  foreach(layer ${L_LAYERS})
+    target_link_libraries(handsim_${name} PUBLIC handsim_${layer})
+  endforeach()
+  target_link_libraries(handsim_${name} PUBLIC ${L_LIBS})
+  handsim_warnings(handsim_${name})
+endfunction()
+
+handsim_layer(model SOURCES ${HANDSIM_MODEL_SOURCES}
+  LIBS SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen ${urdfdom_LIBRARIES} yaml-cpp)
+target_include_directories(handsim_model PUBLIC ${urdfdom_INCLUDE_DIRS})
 # The source tree's path is compiled into one file only (model/data_files.cpp, the
 # fallback for shipped data files); the rest of the library does not depend on it.
 set_property(SOURCE model/data_files.cpp APPEND PROPERTY COMPILE_DEFINITIONS HANDSIM_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
-target_link_libraries(handsim PUBLIC
-  SimTKsimbody SimTKmath SimTKcommon
-  Eigen3::Eigen
-  handsim_cvode
-  ${urdfdom_LIBRARIES} yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json)
-target_include_directories(handsim PUBLIC ${urdfdom_INCLUDE_DIRS})
+handsim_layer(sim SOURCES ${HANDSIM_SIM_SOURCES} LAYERS model LIBS handsim_cvode)
+handsim_layer(contact SOURCES ${HANDSIM_CONTACT_SOURCES} LAYERS sim model)
 if(Qhull_FOUND)
-  target_link_libraries(handsim PUBLIC Qhull::qhullcpp Qhull::qhull_r)
-  target_compile_definitions(handsim PUBLIC HANDSIM_HAVE_QHULL=1)
+  target_link_libraries(handsim_contact PUBLIC Qhull::qhullcpp Qhull::qhull_r)
+  target_compile_definitions(handsim_contact PUBLIC HANDSIM_HAVE_QHULL=1)
 endif()
-handsim_warnings(handsim)
+handsim_layer(control SOURCES ${HANDSIM_CONTROL_SOURCES} LAYERS sim model)
+handsim_layer(perception SOURCES ${HANDSIM_PERCEPTION_SOURCES} LAYERS model)
+handsim_layer(experiments SOURCES ${HANDSIM_EXPERIMENTS_SOURCES} LAYERS contact control perception sim model
+  LIBS CLI11::CLI11 nlohmann_json::nlohmann_json)
+add_library(handsim INTERFACE)
+target_link_libraries(handsim INTERFACE handsim_experiments)
 
 # Git revision for run metadata.
 execute_process(COMMAND git rev-parse --short HEAD

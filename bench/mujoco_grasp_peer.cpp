@@ -79,7 +79,7 @@
 #include <vector>
 
 #include "contact/friction_table.h"
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 #include "control/auto_grasp.h"
 #include "experiments/config.h"
 #include "experiments/experiment.h"

@@ -27,7 +27,7 @@
 
 #include "bench/wall_scenario.h"
 #include "contact/contact_force.h"
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 #include "control/computed_torque.h"
 #include "model/urdf_loader.h"
 

@@ -25,7 +25,7 @@
 //
 // Event resolution: the switching conditions are event functions
 // (eventCount / evalEvents / onRoot) meant for a root-finding integrator
-// (contact/integrators.h CVODE): the integration stops at the located root,
+// (sim/integrators.h CVODE): the integration stops at the located root,
 // onRoot changes the State (modes, Constraint::disable/enable), the integrator
 // restarts. Contact status comes from a driver-supplied function (control/
 // does not know the contact model); it is read at onStart and at every root

@@ -15,7 +15,7 @@
 #include <string>
 #include <vector>
 
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 #include "experiments/config.h"
 #include "experiments/csv_writer.h"
 #include "model/hand_model.h"

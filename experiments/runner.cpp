@@ -5,7 +5,7 @@
 #include <exception>
 #include <filesystem>
 
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 #include "experiments/atomic_file.h"
 #include "experiments/csv_writer.h"
 #include "experiments/experiment.h"

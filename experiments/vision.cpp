@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "control/pose_estimation.h"
+#include "perception/pose_estimation.h"
 #include "control/simulated_annealing.h"
 #include "experiments/kinds/common.h"
 #include "experiments/object_config.h"

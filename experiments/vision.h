@@ -7,7 +7,7 @@
 #include <string>
 #include <vector>
 
-#include "control/pinhole_camera.h"
+#include "perception/pinhole_camera.h"
 #include "experiments/config.h"
 #include "experiments/config_schema.h"
 

@@ -16,6 +16,7 @@ foreach(src ${HANDSIM_TESTS})
 endforeach()
 
 add_test(NAME layering COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME layering_self_test COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/layering_check.sh --self-test ${PROJECT_SOURCE_DIR})
 # Every citation resolves in docs/references.md (tests/citations_check.sh).
 add_test(NAME citations COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/citations_check.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME plots COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/plots_test.sh ${PROJECT_SOURCE_DIR})

@@ -9,7 +9,7 @@
 #include <cmath>
 
 #include "contact/contact_force.h"
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 #include "contact/link_contact_points.h"
 #include "model/model_error.h"
 #include "tests/test_util.h"

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 #include "contact_test_util.h"
 
 namespace handsim {

@@ -15,7 +15,7 @@
 #include <random>
 
 #include "contact/contact_force.h"
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 #include "contact/link_contact_points.h"
 #include "model/urdf_loader.h"
 #include "tests/contact_test_util.h"

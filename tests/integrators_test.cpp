@@ -2,7 +2,7 @@
 // closed-form crossing time, agreement of CVODE / CPodes / RK-Merson,
 // stiffness sweep Ke = 1e3..1e8, Barrett mimic couplings under CVODE,
 // failure reporting and bad options.
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 
 #include <gtest/gtest.h>
 

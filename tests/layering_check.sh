@@ -1,16 +1,46 @@
 #!/usr/bin/env bash
-# Dependencies flow one way: model/ includes nothing of ours; control/ and
-# contact/ include only model/; plots/ is Python reading output files only.
+# Dependencies flow one way (docs/architecture.md): every folder of the library may
+# include only itself and the layers below it; plots/ is Python reading output files.
+#   model <- sim <- {contact, control} ; model <- perception ; all <- experiments
+# Usage: bash tests/layering_check.sh [ROOT]; exit 1 and the offending lines on a violation.
+#        bash tests/layering_check.sh --self-test [ROOT]: the check catches an injected violation.
 set -u
+if [ "${1:-}" = "--self-test" ]; then
+  # the check must fail on an upward include: inject one into a copy of the layers
+  src=${2:-.}
+  tmp=$(mktemp -d)
+  trap 'rm -rf "$tmp"' EXIT
+  for d in model sim contact control perception experiments; do cp -r "$src/$d" "$tmp/"; done
+  bash "$0" "$tmp" >/dev/null || { echo "self-test: the clean copy fails"; exit 1; }
+  echo '#include "experiments/config.h"' >> "$tmp/contact/spring_damper.h"
+  if bash "$0" "$tmp" | grep -q "spring_damper.h"; then echo "self-test ok: an upward include is caught"; exit 0; fi
+  echo "self-test: an upward include (contact -> experiments) was not caught"; exit 1
+fi
 root=${1:-.}
 fail=0
-check() {  # folder, forbidden-include regex
-  local hits
-  hits=$(grep -nE "#include \"($2)/" "$root/$1"/*.h "$root/$1"/*.cpp 2>/dev/null)
-  if [ -n "$hits" ]; then echo "layering violation in $1/:"; echo "$hits"; fail=1; fi
-}
-check model 'control|contact|experiments'
-check control 'contact|experiments'
-check contact 'control|experiments'
+declare -A allowed=(
+  [model]="model"
+  [sim]="sim|model"
+  [contact]="contact|sim|model"
+  [control]="control|sim|model"
+  [perception]="perception|model"
+  [experiments]="experiments|contact|control|perception|sim|model"
+)
+layers="model sim contact control perception experiments"
+for dir in $layers; do
+  [ -d "$root/$dir" ] || { echo "layering: no folder $dir/"; fail=1; continue; }
+  # every project include ("folder/file.h") whose folder is a layer not allowed here
+  hits=$(grep -rnE '#include "[a-z_]+/' "$root/$dir" --include=*.h --include=*.cpp |
+         grep -E "#include \"($(echo $layers | tr ' ' '|'))/" |
+         grep -vE "#include \"(${allowed[$dir]})/")
+  if [ -n "$hits" ]; then echo "layering violation in $dir/ (may include: ${allowed[$dir]}):"; echo "$hits"; fail=1; fi
+done
+# a library folder that is not a declared layer is a layer nobody placed
+for d in "$root"/*/; do
+  d=$(basename "$d")
+  if ls "$root/$d"/*.cpp >/dev/null 2>&1 && ! [[ " $layers tests bench " == *" $d "* ]]; then
+    echo "layering: $d/ holds C++ sources but is not a declared layer"; fail=1
+  fi
+done
 [ $fail -eq 0 ] && echo "layering ok"
 exit $fail

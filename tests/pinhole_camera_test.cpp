@@ -1,6 +1,6 @@
-// The pinhole camera (control/pinhole_camera.h) against a hand-computed case,
+// The pinhole camera (perception/pinhole_camera.h) against a hand-computed case,
 // and lookAt against its definition (optical axis on the target, image up).
-#include "control/pinhole_camera.h"
+#include "perception/pinhole_camera.h"
 
 #include <gtest/gtest.h>
 

@@ -1,15 +1,15 @@
-// Model-based pose (control/pose_estimation.h): POSIT then Levenberg-Marquardt
+// Model-based pose (perception/pose_estimation.h): POSIT then Levenberg-Marquardt
 // recover a known pose from the exact projections of 8 non-coplanar model
 // points to 1e-9; with Gaussian pixel noise the pose error stays within the
 // first-order bound of the noise; bad input is refused.
-#include "control/pose_estimation.h"
+#include "perception/pose_estimation.h"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <random>
 
-#include "control/pinhole_camera.h"
+#include "perception/pinhole_camera.h"
 
 namespace handsim {
 namespace {

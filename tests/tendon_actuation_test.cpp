@@ -9,7 +9,7 @@
 #include <cmath>
 #include <filesystem>
 
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 #include "model/urdf_loader.h"
 
 namespace handsim {

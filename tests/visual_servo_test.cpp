@@ -1,9 +1,9 @@
-// IBVS (control/visual_servo.h): the interaction matrix against finite
+// IBVS (perception/visual_servo.h): the interaction matrix against finite
 // differences of the projection under a camera twist; with three points (L
 // square) the feature error under V = -λ L⁺ e decays as e0 exp(-λ t) (the
 // closed form of [Chaumette2006]); with four points the camera reaches the goal
 // pose from a displaced start.
-#include "control/visual_servo.h"
+#include "perception/visual_servo.h"
 
 #include <gtest/gtest.h>
 

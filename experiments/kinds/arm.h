@@ -15,7 +15,7 @@
 //                object through arm.servo.goals: at each camera frame the
 //                visible features (not behind a hand link's box) with pixel
 //                noise, the pose tracked from the last frame (POSIT at the
-//                first, then Levenberg-Marquardt: control/pose_estimation.h)
+//                first, then Levenberg-Marquardt: perception/pose_estimation.h)
 //                for the depths, V_C = -λ L⁺ (s - s*), the object's twist
 //                -V_C carried to the flange, q̇ = Jᵀ (J Jᵀ + μ² I)⁻¹ V.
 //                A goal is reached when the RMS image error is below

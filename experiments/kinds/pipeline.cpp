@@ -4,8 +4,8 @@
 #include <filesystem>
 #include <optional>
 
-#include "control/pinhole_camera.h"
-#include "control/pose_estimation.h"
+#include "perception/pinhole_camera.h"
+#include "perception/pose_estimation.h"
 #include "control/simulated_annealing.h"
 #include "experiments/config_schema.h"
 #include "contact/contact_object.h"

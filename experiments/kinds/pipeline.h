@@ -1,8 +1,8 @@
 // Kind `pipeline`: the see-plan-grasp loop of [VisionGrasp], steps 1-3: a
-// calibrated pinhole camera (control/pinhole_camera.h) observes the object's
+// calibrated pinhole camera (perception/pinhole_camera.h) observes the object's
 // model feature points (box corners, cylinder rims, part corners, mesh hull
 // vertices) at its true World pose with seeded Gaussian pixel noise; POSIT and
-// Levenberg-Marquardt (control/pose_estimation.h) estimate its pose; the grasp
+// Levenberg-Marquardt (perception/pose_estimation.h) estimate its pose; the grasp
 // planner (kind plan, pipeline.plan_config) plans in the object frame and its
 // top grasps are executed in the dynamics with the hand placed relative to the
 // *estimated* object while the object sits at its true pose
@@ -15,7 +15,7 @@
 // pose_error_mm, pose_error_deg, planned_epsilon, executed_grasps, held_grasps,
 // best_executed_epsilon. Not yet ([VisionGrasp] steps 4-5): the Puma 560 arm
 // carrying the hand (model/puma560.h has its kinematics), visual servoing of the
-// grasped object (control/visual_servo.h has the law) and the monitor.
+// grasped object (perception/visual_servo.h has the law) and the monitor.
 #pragma once
 
 namespace handsim {

@@ -15,8 +15,8 @@ add_executable(fuzz_urdf fuzz_urdf.cpp ${PROJECT_SOURCE_DIR}/model/urdf_loader.c
 target_link_libraries(fuzz_urdf PRIVATE SimTKcommon Eigen3::Eigen ${urdfdom_LIBRARIES})
 
 # parseConfig reaches every kind's own section, the object parser and the mesh
-# loader: the whole library, instrumented (the same source lists as `handsim`)
-add_executable(fuzz_config fuzz_config.cpp ${HANDSIM_MODEL_SOURCES} ${HANDSIM_CONTROL_SOURCES}
+# loader: the whole library, instrumented (the same source lists as the layers)
+add_executable(fuzz_config fuzz_config.cpp ${HANDSIM_MODEL_SOURCES} ${HANDSIM_SIM_SOURCES} ${HANDSIM_CONTROL_SOURCES} ${HANDSIM_PERCEPTION_SOURCES}
                ${HANDSIM_CONTACT_SOURCES} ${HANDSIM_EXPERIMENTS_SOURCES})
 target_link_libraries(fuzz_config PRIVATE SimTKsimbody SimTKmath SimTKcommon Eigen3::Eigen handsim_cvode
                       ${urdfdom_LIBRARIES} yaml-cpp CLI11::CLI11 nlohmann_json::nlohmann_json

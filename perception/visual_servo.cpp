@@ -1,4 +1,4 @@
-#include "control/visual_servo.h"
+#include "perception/visual_servo.h"
 
 #include <Eigen/Dense>
 #include <stdexcept>

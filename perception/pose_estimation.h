@@ -3,7 +3,7 @@
 // non-coplanar model points and their normalised image points, then the
 // reprojection error minimised by Levenberg-Marquardt ([Lowe1991]).
 // Frames: model points p_O in the object frame O; the result is X_CO, the
-// object in the camera frame C (control/pinhole_camera.h conventions).
+// object in the camera frame C (perception/pinhole_camera.h conventions).
 #pragma once
 #include <Eigen/Core>
 #include <vector>

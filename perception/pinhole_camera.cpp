@@ -1,4 +1,4 @@
-#include "control/pinhole_camera.h"
+#include "perception/pinhole_camera.h"
 
 #include <cmath>
 #include <stdexcept>

@@ -1,4 +1,4 @@
-#include "contact/integrators.h"
+#include "sim/integrators.h"
 
 #include <chrono>
 #include <algorithm>
@@ -8,7 +8,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "contact/sundials/cvode_backend.h"
+#include "sim/sundials/cvode_backend.h"
 #include "model/reduced_dynamics.h"
 
 namespace handsim {

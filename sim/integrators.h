@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "contact/contact_force.h"
+#include "sim/events.h"
 #include "model/hand_model.h"
 #include "model/simbody.h"
 

@@ -1,6 +1,6 @@
 // Image-based visual servoing with point features ([VisionGrasp] step 4;
 // the law of [Chaumette2006]): features s = the normalised image points
-// (x_i, y_i) (control/pinhole_camera.h), the interaction matrix L(s, Z)
+// (x_i, y_i) (perception/pinhole_camera.h), the interaction matrix L(s, Z)
 // relating them to the camera twist V_C = (v_C, ω_C) expressed in the camera
 // frame C, ṡ = L V_C, and the proportional law V_C = -λ L̂⁺ (s - s*).
 #pragma once

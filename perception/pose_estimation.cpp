@@ -1,4 +1,4 @@
-#include "control/pose_estimation.h"
+#include "perception/pose_estimation.h"
 
 #include <Eigen/Dense>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "contact/sundials/cvode_backend.h"
+#include "sim/sundials/cvode_backend.h"
 
 #include <cvode/cvode.h>
 #include <cvode/cvode_proj.h>
