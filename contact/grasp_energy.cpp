@@ -11,7 +11,10 @@ Eigen::Vector3d toEigen(const SimTK::Vec3& v) { return {v[0], v[1], v[2]}; }
 
 VirtualContactMeasure measureVirtualContact(const ContactObjectSpec& object,
                                             const VirtualContact& contact) {
-  const SurfaceQuery q = surfaceQuery(object, contact.p_O);
+  return measureVirtualContact(surfaceQuery(object, contact.p_O), contact);
+}
+
+VirtualContactMeasure measureVirtualContact(const SurfaceQuery& q, const VirtualContact& contact) {
   VirtualContactMeasure m;
   m.signed_distance_mm = 1e3 * q.signed_distance_m;
   m.n_O = q.n_O;
@@ -42,15 +45,32 @@ PotentialQualityResult potentialQualityEnergy(const ContactObjectSpec& object,
   if (!(options.mu >= 0) || !std::isfinite(options.mu))
     throw std::invalid_argument("potentialQualityEnergy: mu must be finite and >= 0");
   if (options.num_edges < 3) throw std::invalid_argument("potentialQualityEnergy: num_edges must be >= 3");
-  const Eigen::Vector3d p_OCog = toEigen(objectCenterOfMass(object));  // throws for a half-space
+  const SimTK::Vec3 p_OCog = objectCenterOfMass(object);  // throws for a half-space
   const double rho_m = objectMaxRadius(object);
+  std::vector<VirtualContactMeasure> measures;
+  measures.reserve(contacts.size());
+  for (const VirtualContact& c : contacts) measures.push_back(measureVirtualContact(object, c));
+  return potentialQualityEnergy(contacts, measures, p_OCog, rho_m, options);
+}
+
+PotentialQualityResult potentialQualityEnergy(const std::vector<VirtualContact>& contacts,
+                                              const std::vector<VirtualContactMeasure>& measures,
+                                              const SimTK::Vec3& p_OCog_in, double rho_m,
+                                              const PotentialQualityOptions& options) {
+  if (!(options.mu >= 0) || !std::isfinite(options.mu))
+    throw std::invalid_argument("potentialQualityEnergy: mu must be finite and >= 0");
+  if (options.num_edges < 3) throw std::invalid_argument("potentialQualityEnergy: num_edges must be >= 3");
+  if (measures.size() != contacts.size())
+    throw std::invalid_argument("potentialQualityEnergy: one measure per contact expected");
+  const Eigen::Vector3d p_OCog = toEigen(p_OCog_in);
 
   PotentialQualityResult r;
   r.scales.reserve(contacts.size());
   std::vector<Wrench6Set> blocks;
   long columns = 0;
-  for (const VirtualContact& c : contacts) {
-    const VirtualContactMeasure m = measureVirtualContact(object, c);
+  for (size_t i = 0; i < contacts.size(); ++i) {
+    const VirtualContact& c = contacts[i];
+    const VirtualContactMeasure& m = measures[i];
     const double f = potentialQualityScale(m.signed_distance_mm, m.cos_angle);
     r.scales.push_back(f);
     if (f > kPotentialQualityValidScale) ++r.valid_contacts;
@@ -73,9 +93,22 @@ PotentialQualityResult potentialQualityEnergy(const ContactObjectSpec& object,
     w.middleCols(at, b.cols()) = b;
     at += b.cols();
   }
-  GwsMeasures measures;
-  measures.volume = false;
-  r.quality = computeGwsQuality(w, measures);
+  if (options.energy_only) {
+    // a trial normal c with c·w >= 0 for every wrench: the origin is not interior
+    const Wrench6 mean = w.rowwise().sum();
+    auto halfSpace = [&w](const Wrench6& c) { return (c.transpose() * w).minCoeff() >= 0; };
+    bool outside = mean.squaredNorm() > 0 && halfSpace(mean);
+    for (int k = 0; k < 6 && !outside; ++k)
+      outside = (w.row(k).array() >= 0).all() || (w.row(k).array() <= 0).all();
+    if (outside) {
+      r.quality.num_wrenches = static_cast<int>(columns);
+      r.energy = -r.quality.epsilon;
+      return r;
+    }
+  }
+  GwsMeasures gws;
+  gws.volume = false;
+  r.quality = computeGwsQuality(w, gws);
   r.energy = -r.quality.epsilon;
   return r;
 }

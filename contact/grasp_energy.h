@@ -53,6 +53,8 @@ struct VirtualContactMeasure {
 /// surfaceQuery(object, p_O) with the distance in mm and the alignment above.
 VirtualContactMeasure measureVirtualContact(const ContactObjectSpec& object,
                                             const VirtualContact& contact);
+/// The same measure from a query already made: q = surfaceQuery(object, contact.p_O).
+VirtualContactMeasure measureVirtualContact(const SurfaceQuery& q, const VirtualContact& contact);
 
 /// Contact energy ([EigenGrasp2009]), mm:
 ///   E_c = (1/n) Σ_i [ |d_i| + 50 (1 − n_link,i · (−n_O,i)) ],
@@ -69,6 +71,12 @@ double potentialQualityScale(double distance_mm, double cos_angle);
 struct PotentialQualityOptions {
   double mu = 0.5;                  ///< friction coefficient of every virtual contact, >= 0
   int num_edges = kDefaultConeEdges;  ///< friction-pyramid sides
+  /// Only the energy is needed: when every scaled wrench lies in a closed half-space
+  /// through the origin along one of a few trial normals (±each wrench axis, the mean
+  /// wrench), the grasp is not force closure (ε = 0, energy −0, the value the hull gives
+  /// with its 1e-9 force-closure margin) and the hull is not built; `quality` then holds
+  /// only force_closure = false, epsilon = 0 and num_wrenches.
+  bool energy_only = false;
 };
 
 struct PotentialQualityResult {
@@ -94,6 +102,18 @@ struct PotentialQualityResult {
 /// options or contacts).
 PotentialQualityResult potentialQualityEnergy(const ContactObjectSpec& object,
                                               const std::vector<VirtualContact>& contacts,
+                                              const PotentialQualityOptions& options = {});
+
+/// The same energy from measures already taken: measures[i] is
+/// measureVirtualContact(object, contacts[i]) (e.g. by a pruned query, the same
+/// bits), p_OCog = objectCenterOfMass(object), max_radius_m = objectMaxRadius(object).
+/// A contact known to be farther than kPotentialQualityRange_mm (scale 0) may be
+/// left out of both lists: it adds nothing but a 0 to `scales`, so the energy,
+/// valid_contacts, used_contacts and quality are the same bits. Throws
+/// std::invalid_argument on bad options or lists of different lengths.
+PotentialQualityResult potentialQualityEnergy(const std::vector<VirtualContact>& contacts,
+                                              const std::vector<VirtualContactMeasure>& measures,
+                                              const SimTK::Vec3& p_OCog, double max_radius_m,
                                               const PotentialQualityOptions& options = {});
 
 }  // namespace handsim

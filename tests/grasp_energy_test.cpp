@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <stdexcept>
 #include <vector>
 
@@ -146,6 +147,57 @@ TEST(GraspEnergy, HalfSpaceHasNoPotentialQuality) {
   PotentialQualityOptions o;
   o.mu = -1;
   EXPECT_THROW(potentialQualityEnergy(sphere(), sphereContacts(axes(), 0.0), o), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace handsim
+
+namespace handsim {
+namespace {
+
+// The measures overload (the planner's pruned queries) and options.energy_only (its
+// not-force-closure certificate) give the object overload's energy, the same bits, on
+// random contact sets near a box: force closure or not, one-sided or all round.
+TEST(GraspEnergy, MeasuresOverloadAndEnergyOnlyGiveTheSameEnergy) {
+  const ContactObjectSpec obj = box();
+  std::mt19937_64 rng(3);
+  auto u = [&rng] { return std::uniform_real_distribution<double>(-1, 1)(rng); };
+  int fc = 0, not_fc = 0;
+  for (int n = 0; n < 300; ++n) {
+    std::vector<VirtualContact> contacts;
+    const int count = 3 + n % 6;
+    const bool one_sided = n % 3 == 0;
+    for (int i = 0; i < count; ++i) {
+      // a point 0..20 mm off a face, its link normal roughly toward the box
+      const int face = one_sided ? 0 : static_cast<int>((u() + 1) * 3) % 6;
+      const int axis = face / 2;
+      const double sign = face % 2 ? -1 : 1;
+      SimTK::Vec3 p(u() * 0.04, u() * 0.03, u() * 0.02);
+      p[axis] = sign * (obj.box_half_extents_m[axis] + 0.01 * (u() + 1));
+      SimTK::Vec3 n_link(0.3 * u(), 0.3 * u(), 0.3 * u());
+      n_link[axis] = -sign;
+      contacts.push_back({p, SimTK::UnitVec3(n_link)});
+    }
+    PotentialQualityOptions o;
+    o.mu = 0.5;
+    const PotentialQualityResult ref = potentialQualityEnergy(obj, contacts, o);
+    std::vector<VirtualContactMeasure> m;
+    for (const VirtualContact& c : contacts) m.push_back(measureVirtualContact(surfaceQuery(obj, c.p_O), c));
+    const PotentialQualityResult same = potentialQualityEnergy(contacts, m, objectCenterOfMass(obj), objectMaxRadius(obj), o);
+    o.energy_only = true;
+    const PotentialQualityResult fast = potentialQualityEnergy(contacts, m, objectCenterOfMass(obj), objectMaxRadius(obj), o);
+    EXPECT_EQ(std::signbit(ref.energy), std::signbit(fast.energy)) << n;
+    EXPECT_EQ(ref.energy, same.energy) << n;
+    EXPECT_EQ(ref.energy, fast.energy) << n;
+    EXPECT_LE(std::abs(ref.energy - fast.energy), 1e-12) << n;
+    EXPECT_EQ(ref.valid_contacts, fast.valid_contacts) << n;
+    EXPECT_EQ(ref.quality.force_closure, fast.quality.force_closure) << n;
+    (ref.quality.force_closure ? fc : not_fc) += 1;
+  }
+  EXPECT_GT(fc, 0);
+  EXPECT_GT(not_fc, 0);
+  std::vector<VirtualContact> one(1);
+  EXPECT_THROW(potentialQualityEnergy(one, {}, SimTK::Vec3(0), 0.1), std::invalid_argument);
 }
 
 }  // namespace

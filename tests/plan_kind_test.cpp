@@ -18,6 +18,7 @@
 #include "contact/link_contact_points.h"
 #include "experiments/config.h"
 #include "experiments/kinds/common.h"
+#include "experiments/kinds/plan.h"
 #include "experiments/object_config.h"
 #include "experiments/runner.h"
 #include "tests/experiments_test_util.h"
@@ -282,5 +283,97 @@ TEST(PlanKind, BadSearchSpaceObjectsAndExecuteConfigsAreRefusedNamingTheKey) {
     const std::string msg = refusal(root);
     EXPECT_NE(msg.find(c.key), std::string::npos) << c.what << ": " << msg;
     std::printf("%s: %s\n", c.what, msg.c_str());
+  }
+}
+
+namespace {
+
+// The shipped LEAP plan (the hand-hand contact_model it carries is the execution's,
+// not the planner's) with a reduced budget and no executions.
+YAML::Node leapPlan(long steps) {
+  YAML::Node root = shipped("leap_plan_mug.yaml");
+  root.remove("contact_model");
+  root["plan"]["steps"] = steps;
+  root["plan"]["restarts"] = 1;
+  return root;
+}
+
+Config parsed(const YAML::Node& root, const std::string& file) { return parseConfig(root, test::shippedConfig(file)); }
+
+}  // namespace
+
+// The planner's pruned paths (per-link bounding spheres against the object's part bounds
+// and the links' boxes, the near contacts only, the closing's moved links only, the
+// not-force-closure certificate) give the reference's legality, energy and closed grasps,
+// the same bits, on random states of the LEAP hand at the decomposed mug and of the
+// BarrettHand at its cylinder mug.
+TEST(PlanKind, PrunedLegalityEnergyAndClosingEqualTheReference) {
+  struct Case {
+    std::string file;
+    YAML::Node root;
+    int states, closings;
+  };
+  const std::vector<Case> cases{{"leap_plan_mug.yaml", leapPlan(10), 200, 1},
+                                {"barrett_plan_mug.yaml", shipped("barrett_plan_mug.yaml"), 400, 3}};
+  for (const Case& c : cases) {
+    YAML::Node root = YAML::Clone(c.root);
+    root["plan"]["execute"]["grasps"] = 0;
+    const plan_testing::FastPathComparison r = plan_testing::compareFastPaths(parsed(root, c.file), c.states, 7, c.closings);
+    EXPECT_EQ(r.states, c.states) << c.file;
+    EXPECT_GT(r.legal_states, 0) << c.file;
+    EXPECT_LT(r.legal_states, r.states) << c.file << ": some states must be illegal";
+    EXPECT_EQ(r.legality_mismatches, 0) << c.file;
+    EXPECT_EQ(r.energy_mismatches, 0) << c.file;
+    EXPECT_LE(r.max_energy_difference, 1e-12) << c.file;
+    EXPECT_EQ(r.max_energy_difference, 0) << c.file << ": the same bits";
+    EXPECT_EQ(r.closed, c.closings) << c.file;
+    EXPECT_EQ(r.closing_mismatches, 0) << c.file;
+    std::printf("%s: %d states, %d legal, %d closed\n", c.file.c_str(), r.states, r.legal_states, r.closed);
+  }
+}
+
+// A pre-grasp is backed off against the hand's approach direction: +x_H for LEAP
+// (plan.approach_direction, the palm normal), +z_H by default (the BarrettHand); after
+// it no contact sphere of the execute config starts inside the mug.
+TEST(PlanKind, PreGraspsBackOffAgainstTheApproachDirectionOutOfTheObject) {
+  struct Case {
+    std::string file;
+    YAML::Node root;
+    SimTK::Vec3 back_H;
+  };
+  const std::vector<Case> cases{{"leap_plan_mug.yaml", leapPlan(300), SimTK::Vec3(-1, 0, 0)},
+                                {"barrett_plan_mug.yaml", shipped("barrett_plan_mug.yaml"), SimTK::Vec3(0, 0, -1)}};
+  for (const Case& c : cases) {
+    YAML::Node plan_only = YAML::Clone(c.root);
+    plan_only["plan"]["execute"]["grasps"] = 0;
+    if (c.file == "barrett_plan_mug.yaml") plan_only["plan"]["steps"] = 1000;
+    const std::string out = test::freshDir("pregrasp_" + c.file);
+    ASSERT_TRUE(runExperiment(parsed(plan_only, c.file), out).ok) << c.file;
+    std::vector<std::vector<double>> states;
+    for (const auto& row : test::csvRows(out + "/grasps.csv")) {
+      std::vector<double> x;
+      for (const char* v : {"tx_m", "ty_m", "tz_m", "axis_theta_rad", "axis_phi_rad", "angle_rad"}) x.push_back(std::stod(row.at(v)));
+      states.push_back(x);
+    }
+    // the amplitudes in the trace's column order (after the six pose variables)
+    const auto rows = test::csvRows(out + "/grasps.csv");
+    const Config cfg = parsed(c.root, c.file);  // plan.execute: the execute config's contact spheres
+    std::vector<std::string> amp;
+    for (const YAML::Node& e : cfg.record["plan"]["eigengrasps"]) amp.push_back(e["name"].as<std::string>() + "_amplitude");
+    for (size_t i = 0; i < states.size(); ++i)
+      for (const std::string& a : amp) states[i].push_back(std::stod(rows[i].at(a)));
+    ASSERT_FALSE(states.empty()) << c.file;
+    int backed_off = 0;
+    for (const plan_testing::PreGrasp& p : plan_testing::preGrasps(cfg, states)) {
+      EXPECT_LT((p.displacement_H - p.retreat_m * c.back_H).norm(), 1e-12) << c.file;
+      if (p.penetration_before_m > 0) {
+        ++backed_off;
+        EXPECT_GT(p.retreat_m, 0) << c.file;
+      }
+      // within the 5 mm retreat every sphere ends outside the mug
+      if (p.retreat_m < 5e-3 - 1e-12) EXPECT_LE(p.penetration_after_m, 0) << c.file << ": retreat " << p.retreat_m;
+    }
+    std::printf("%s: %zu kept states, %d backed off\n", c.file.c_str(), states.size(), backed_off);
+    if (c.file == "leap_plan_mug.yaml") EXPECT_GT(backed_off, 0) << "no LEAP pre-grasp needed a retreat: the test shows nothing";
   }
 }

@@ -14,9 +14,9 @@
 # and volume; the top 3 are executed in the dynamics with the auto-grasp,
 # contact points (6 mm, every face) and integrator of leap_grasp_mug.yaml.
 # Budget: 4 restarts x 5000 steps, as barrett_plan_mug.yaml.
-# Note: a pre-grasp whose execute contact spheres start inside the mug is
-# backed off along -z of the hand frame (plan.cpp clearPreGrasp), which for
-# LEAP's `base` is along the fingers toward the wrist, not the palm normal (+x).
+# A pre-grasp whose execute contact spheres start inside the mug is backed off
+# against plan.approach_direction (plan.cpp clearPreGrasp): LEAP's palm normal +x
+# of `base` (the default, +z, is the BarrettHand's and runs along LEAP's fingers).
 # Measured, brute force (handsim 2e02099, before the broad phase; one core): 398 s wall in
 # all; the annealing about 105 s (190 energy evaluations a second), rank 1's
 # execution 108 s. 5 force-closure grasps among the 20 kept (best planned
@@ -78,6 +78,7 @@ plan:
       lo: 0
       hi: 1.6
   energy: potential_quality       # potential_quality | contact
+  approach_direction: [1, 0, 0]   # the palm normal in the hand frame: pre-grasps back off along -x
   execute:                        # the top grasps in the dynamics (kind grasp)
     grasps: 3
     config: leap_grasp_mug.yaml   # its hand base, contact points, auto-grasp, integrator

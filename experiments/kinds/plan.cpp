@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <limits>
 #include <optional>
+#include <random>
 #include <tuple>
 
 #include "contact/broad_phase.h"
@@ -69,6 +70,8 @@ struct PlanConfig : KindConfig {
   std::optional<double> mu;                 ///< virtual contacts' friction (default objects.0.mu)
   long cone_edges = kDefaultConeEdges;
   std::string energy = "potential_quality"; ///< potential_quality | contact
+  /// the hand's approach direction (palm normal) in the hand frame H; empty: +z_H
+  std::vector<double> approach_direction;
   ExecuteConfig execute;
 };
 
@@ -99,6 +102,7 @@ Section<PlanConfig> planSection() {
       .optNum("mu", &PlanConfig::mu, Check::NonNegative)
       .integer("cone_edges", &PlanConfig::cone_edges, kDefaultConeEdges, 3, 256)
       .choice("energy", &PlanConfig::energy, "potential_quality", {"potential_quality", "contact"})
+      .numbers("approach_direction", &PlanConfig::approach_direction, {}, 1, 3)
       .sub("execute", &PlanConfig::execute, x);
   return s;
 }
@@ -187,14 +191,53 @@ SimTK::Transform handPoseInObject(const std::vector<double>& x) {
   return SimTK::Transform(SimTK::Rotation(x[5], SimTK::UnitVec3(u)), SimTK::Vec3(x[0], x[1], x[2]));
 }
 
+// The sampled points of one link (indices into a FacePoint list, ascending) and a sphere
+// holding them in the link frame: centre c_L, radius r_m (widened by a rounding margin).
+struct PointGroup {
+  int link = -1;
+  std::vector<int> points;
+  SimTK::Vec3 c_L{0};
+  double r_m = 0;
+};
+
+std::vector<PointGroup> groupByLink(const std::vector<FacePoint>& pts, int links) {
+  std::vector<int> group_of(static_cast<size_t>(links), -1);
+  std::vector<PointGroup> groups;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    int& g = group_of[static_cast<size_t>(pts[i].link)];
+    if (g < 0) {
+      g = static_cast<int>(groups.size());
+      groups.push_back({pts[i].link, {}, SimTK::Vec3(0), 0});
+    }
+    groups[static_cast<size_t>(g)].points.push_back(static_cast<int>(i));
+  }
+  for (PointGroup& g : groups) {
+    SimTK::Vec3 lo(INFINITY), hi(-INFINITY);
+    for (int i : g.points)
+      for (int a = 0; a < 3; ++a) lo[a] = std::min(lo[a], pts[i].p_L[a]), hi[a] = std::max(hi[a], pts[i].p_L[a]);
+    g.c_L = 0.5 * (lo + hi);
+    for (int i : g.points) g.r_m = std::max(g.r_m, (pts[i].p_L - g.c_L).norm());
+    g.r_m = g.r_m * (1 + 1e-12) + 1e-12;
+  }
+  return groups;
+}
+
+// Margin of the pruning tests (m): far above the rounding of a pose applied to a point
+// a metre away (~1e-15 m), far below any distance the planner compares.
+constexpr double kPruneSlack_m = 1e-9;
+
 struct PlanRun : ExperimentRun {
   const PlanConfig* pc = nullptr;
   std::unique_ptr<HandModel> plant;
   SimTK::State s0, scratch;
   ContactObjectSpec object;
   Eigen::Vector3d p_OCog{0, 0, 0};
+  SimTK::Vec3 cog_O{0};
   double max_radius_m = 0, mu = 0.5;
   std::vector<FacePoint> virtual_points, legality_points;
+  std::vector<PointGroup> virtual_groups, legality_groups;
+  std::vector<SimTK::Transform> X_HL_cache;  // per link: X_HL at the posture of setPosture
+  SimTK::Vec3 back_H{0, 0, -1};              // the pre-grasp's retreat direction: -approach
   std::vector<LinkBox> boxes;
   std::vector<std::vector<int>> checked_boxes;  // per link: the boxes its points must stay out of
   std::vector<std::vector<int>> joints_before_link;
@@ -228,20 +271,137 @@ struct PlanRun : ExperimentRun {
   std::vector<VirtualContact> inObject(const std::vector<FacePoint>& pts, const SimTK::Transform& X_OH) const {
     std::vector<VirtualContact> vc;
     vc.reserve(pts.size());
-    for (const FacePoint& f : pts) {
-      const LinkInfo& li = plant->links()[f.link];
-      const SimTK::MobilizedBody& b = plant->matter().getMobilizedBody(li.mobod);
-      const SimTK::Transform X_HL = b.getBodyTransform(scratch) * li.X_BL;
-      vc.push_back({X_OH * (X_HL * f.p_L), SimTK::UnitVec3(X_OH.R() * (X_HL.R() * f.n_L))});
-    }
+    for (const FacePoint& f : pts) vc.push_back(inObject(f, X_OH));
     return vc;
+  }
+  VirtualContact inObject(const FacePoint& f, const SimTK::Transform& X_OH) const {
+    const SimTK::Transform& X_HL = X_HL_cache[static_cast<size_t>(f.link)];
+    return {X_OH * (X_HL * f.p_L), SimTK::UnitVec3(X_OH.R() * (X_HL.R() * f.n_L))};
   }
   void setPosture(const SimTK::Vector& q) {
     setActuatedQ(*plant, scratch, q);
     plant->system().realize(scratch, SimTK::Stage::Position);
+    // every link's pose in H, once per posture (what inObject read per point before)
+    X_HL_cache.resize(plant->links().size());
+    for (size_t l = 0; l < plant->links().size(); ++l) {
+      const LinkInfo& li = plant->links()[l];
+      X_HL_cache[l] = plant->matter().getMobilizedBody(li.mobod).getBodyTransform(scratch) * li.X_BL;
+    }
   }
-  // no link point inside another link's box (farther than one moving joint) or the object
-  bool legal(const SimTK::Transform& X_OH) const {
+
+  // --- pruning (the same answers as the reference paths below, which test every point) ---
+  // the object's convex solids' bounds: a union's parts, or the object's own
+  std::vector<const SolidBound*> solids;
+  mutable std::vector<double> floors_scratch;
+  mutable std::vector<SimTK::Vec3> points_scratch;
+  mutable std::vector<SimTK::Transform> X_HG_scratch;
+  // floors[k] <= lowerBound(solid k, p) for every point p of group g (centre c_O in O)
+  void groupFloors(const PointGroup& g, const SimTK::Vec3& c_O, std::vector<double>& floors) const {
+    floors.resize(solids.size());
+    for (size_t k = 0; k < solids.size(); ++k) floors[k] = lowerBound(*solids[k], c_O) - g.r_m * (1 + 1e-12) - kPruneSlack_m;
+  }
+  // false only if surfaceQuery(object, p_O).signed_distance_m > threshold for certain
+  bool mayBeWithin(const SimTK::Vec3& p_O, const std::vector<double>& floors, double threshold) const {
+    for (size_t k = 0; k < solids.size(); ++k)
+      if (floors[k] <= threshold && lowerBound(*solids[k], p_O) <= threshold) return true;
+    return false;
+  }
+  static bool anyAtMost(const std::vector<double>& floors, double threshold) {
+    return std::any_of(floors.begin(), floors.end(), [threshold](double f) { return f <= threshold; });
+  }
+  // surfaceQuery(object, p_O), the same bits (a union's parts evaluated from the group's floors)
+  SurfaceQuery exactQuery(const SimTK::Vec3& p_O, const std::vector<double>& floors) const {
+    if (object.shape == ObjectShape::Union && object.bound && object.bound->parts.size() == floors.size())
+      return surfaceQueryPruned(object, *object.bound, p_O, floors.data());
+    return surfaceQuery(object, p_O);
+  }
+  // the points of group g in H (X_HL p_L, as inObject)
+  const std::vector<SimTK::Vec3>& groupInH(const PointGroup& g, const std::vector<FacePoint>& pts) const {
+    points_scratch.resize(g.points.size());
+    const SimTK::Transform& X_HL = X_HL_cache[static_cast<size_t>(g.link)];
+    for (size_t i = 0; i < g.points.size(); ++i) points_scratch[i] = X_HL * pts[static_cast<size_t>(g.points[i])].p_L;
+    return points_scratch;
+  }
+
+  // no link point inside another link's box (farther than one moving joint) or the object.
+  // moved (per link, optional): the links that moved since a posture known legal at the
+  // same X_OH; pairs of two unmoved links, and unmoved links against the object, are skipped.
+  bool legal(const SimTK::Transform& X_OH, const std::vector<char>* moved = nullptr) const {
+    std::vector<SimTK::Transform>& X_HG = X_HG_scratch;
+    X_HG.resize(boxes.size());
+    for (size_t k = 0; k < boxes.size(); ++k) {
+      const LinkInfo& li = plant->links()[boxes[k].link];
+      X_HG[k] = plant->matter().getMobilizedBody(li.mobod).getBodyTransform(scratch) * li.X_BL * boxes[k].X_LG;
+    }
+    for (const PointGroup& g : legality_groups) {
+      const bool g_moved = !moved || (*moved)[static_cast<size_t>(g.link)];
+      const SimTK::Vec3 c_H = X_HL_cache[static_cast<size_t>(g.link)] * g.c_L;
+      bool have_points = false;
+      for (int k : checked_boxes[static_cast<size_t>(g.link)]) {
+        if (!g_moved && !(*moved)[static_cast<size_t>(boxes[k].link)]) continue;
+        // a point strictly inside has |p_G,i| < h_i - depth and |p_G - c_G| <= r
+        const SimTK::Vec3 c_G = ~X_HG[k] * c_H;
+        const SimTK::Vec3& h = boxes[k].half_m;
+        bool may = true;
+        for (int i = 0; i < 3 && may; ++i) may = std::abs(c_G[i]) < h[i] - kLegalDepth_m + g.r_m + kPruneSlack_m;
+        if (!may) continue;
+        if (!have_points) groupInH(g, legality_points), have_points = true;
+        for (const SimTK::Vec3& p_H : points_scratch) {
+          const SimTK::Vec3 p_G = ~X_HG[k] * p_H;
+          if (std::abs(p_G[0]) < h[0] - kLegalDepth_m && std::abs(p_G[1]) < h[1] - kLegalDepth_m &&
+              std::abs(p_G[2]) < h[2] - kLegalDepth_m)
+            return false;
+        }
+      }
+    }
+    for (const PointGroup& g : legality_groups) {
+      if (moved && !(*moved)[static_cast<size_t>(g.link)]) continue;
+      groupFloors(g, X_OH * (X_HL_cache[static_cast<size_t>(g.link)] * g.c_L), floors_scratch);
+      if (!anyAtMost(floors_scratch, -kLegalDepth_m + kPruneSlack_m)) continue;
+      for (const SimTK::Vec3& p_H : groupInH(g, legality_points)) {
+        const SimTK::Vec3 p_O = X_OH * p_H;
+        if (mayBeWithin(p_O, floors_scratch, -kLegalDepth_m + kPruneSlack_m) &&
+            exactQuery(p_O, floors_scratch).signed_distance_m < -kLegalDepth_m)
+          return false;
+      }
+    }
+    return true;
+  }
+  // whether a virtual contact of `groups` is within threshold_m of the object
+  bool anyWithin(const std::vector<PointGroup>& groups, const SimTK::Transform& X_OH, double threshold_m) const {
+    for (const PointGroup& g : groups) {
+      groupFloors(g, X_OH * (X_HL_cache[static_cast<size_t>(g.link)] * g.c_L), floors_scratch);
+      if (!anyAtMost(floors_scratch, threshold_m + kPruneSlack_m)) continue;
+      for (int i : g.points) {
+        const SimTK::Vec3 p_O = inObject(virtual_points[static_cast<size_t>(i)], X_OH).p_O;
+        if (mayBeWithin(p_O, floors_scratch, threshold_m + kPruneSlack_m) &&
+            exactQuery(p_O, floors_scratch).signed_distance_m <= threshold_m)
+          return true;
+      }
+    }
+    return false;
+  }
+  // the virtual contacts within threshold_m of the object, in virtual_points order, with their queries
+  void contactsWithin(const SimTK::Transform& X_OH, double threshold_m, std::vector<int>& index,
+                      std::vector<VirtualContact>& vc, std::vector<SurfaceQuery>& sq) const {
+    std::vector<std::tuple<int, VirtualContact, SurfaceQuery>> found;
+    for (const PointGroup& g : virtual_groups) {
+      groupFloors(g, X_OH * (X_HL_cache[static_cast<size_t>(g.link)] * g.c_L), floors_scratch);
+      if (!anyAtMost(floors_scratch, threshold_m + kPruneSlack_m)) continue;
+      for (int i : g.points) {
+        const VirtualContact v = inObject(virtual_points[static_cast<size_t>(i)], X_OH);
+        if (!mayBeWithin(v.p_O, floors_scratch, threshold_m + kPruneSlack_m)) continue;
+        const SurfaceQuery q = exactQuery(v.p_O, floors_scratch);
+        if (q.signed_distance_m <= threshold_m) found.emplace_back(i, v, q);
+      }
+    }
+    std::stable_sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return std::get<0>(a) < std::get<0>(b); });
+    index.clear(), vc.clear(), sq.clear();
+    for (const auto& [i, v, q] : found) index.push_back(i), vc.push_back(v), sq.push_back(q);
+  }
+
+  // --- reference paths: every point, every box, every query (the kind before pruning) ---
+  bool legalReference(const SimTK::Transform& X_OH) const {
     std::vector<SimTK::Transform> X_HG(boxes.size());
     for (size_t k = 0; k < boxes.size(); ++k) {
       const LinkInfo& li = plant->links()[boxes[k].link];
@@ -257,11 +417,19 @@ struct PlanRun : ExperimentRun {
           return false;
       }
     for (const VirtualContact& v : in_H)
-      if (surfaceQuery(object, X_OH * v.p_O).signed_distance_m < -kLegalDepth_m) return false;
+      if (surfaceQueryExhaustive(object, X_OH * v.p_O).signed_distance_m < -kLegalDepth_m) return false;
     return true;
   }
+  double energyReference(const std::vector<double>& x);
   double energyOf(const std::vector<double>& x);
 };
+
+PotentialQualityOptions qualityOptions(const PlanRun& run) {
+  PotentialQualityOptions o;
+  o.mu = run.mu;
+  o.num_edges = static_cast<int>(run.pc->cone_edges);
+  return o;
+}
 
 double PlanRun::energyOf(const std::vector<double>& x) {
   ++evaluations;
@@ -271,12 +439,29 @@ double PlanRun::energyOf(const std::vector<double>& x) {
     ++illegal;
     return std::numeric_limits<double>::infinity();
   }
+  if (pc->energy == "contact") return contactEnergy_mm(object, inObject(virtual_points, X_OH));
+  // a contact beyond kPotentialQualityRange_mm has scale 0 and adds nothing: only the nearer ones
+  std::vector<int> index;
+  std::vector<VirtualContact> vc;
+  std::vector<SurfaceQuery> sq;
+  contactsWithin(X_OH, 1e-3 * kPotentialQualityRange_mm + kPruneSlack_m, index, vc, sq);
+  std::vector<VirtualContactMeasure> m;
+  m.reserve(vc.size());
+  for (size_t i = 0; i < vc.size(); ++i) m.push_back(measureVirtualContact(sq[i], vc[i]));
+  PotentialQualityOptions o = qualityOptions(*this);
+  o.energy_only = true;
+  return potentialQualityEnergy(vc, m, cog_O, max_radius_m, o).energy;
+}
+
+double PlanRun::energyReference(const std::vector<double>& x) {
+  setPosture(posture(x));
+  const SimTK::Transform X_OH = handPoseInObject(x);
+  if (!legalReference(X_OH)) return std::numeric_limits<double>::infinity();
   const std::vector<VirtualContact> vc = inObject(virtual_points, X_OH);
-  if (pc->energy == "contact") return contactEnergy_mm(object, vc);
-  PotentialQualityOptions o;
-  o.mu = mu;
-  o.num_edges = static_cast<int>(pc->cone_edges);
-  return potentialQualityEnergy(object, vc, o).energy;
+  ContactObjectSpec brute = object;
+  brute.bound.reset();  // surfaceQuery = surfaceQueryExhaustive
+  if (pc->energy == "contact") return contactEnergy_mm(brute, vc);
+  return potentialQualityEnergy(brute, vc, qualityOptions(*this)).energy;
 }
 
 void buildSearchSpace(const Config& cfg, PlanRun& run) {
@@ -347,6 +532,16 @@ std::unique_ptr<PlanRun> buildRun(const Config& cfg) {
   run->p_OCog = Eigen::Vector3d(objectCenterOfMass(run->object)[0], objectCenterOfMass(run->object)[1],
                                 objectCenterOfMass(run->object)[2]);
   run->max_radius_m = objectMaxRadius(run->object);
+  run->cog_O = objectCenterOfMass(run->object);
+  if (run->object.bound->parts.empty()) run->solids.push_back(&run->object.bound->whole);
+  for (const SolidBound& b : run->object.bound->parts) run->solids.push_back(&b);
+  if (!run->pc->approach_direction.empty()) {
+    const std::vector<double>& a = run->pc->approach_direction;
+    const SimTK::Vec3 a_H(a[0], a[1], a[2]);
+    if (!(a_H.norm() > 0) || !std::isfinite(a_H.norm()))
+      configFail(cfg, "plan.approach_direction", "must be a finite non-zero vector (the hand frame's approach direction)");
+    run->back_H = -a_H / a_H.norm();
+  }
   run->mu = run->pc->mu ? *run->pc->mu : cfg.objects[0].mu;
   std::vector<std::string> links = cfg.contact_points.links, all;
   for (const auto& l : desc->links)
@@ -354,6 +549,8 @@ std::unique_ptr<PlanRun> buildRun(const Config& cfg) {
   if (links.empty()) links = all;
   run->virtual_points = facePoints(cfg, *desc, model, links, cfg.contact_points.faces, false);
   run->legality_points = facePoints(cfg, *desc, model, all, {"all"}, true);
+  run->virtual_groups = groupByLink(run->virtual_points, static_cast<int>(model.links().size()));
+  run->legality_groups = groupByLink(run->legality_points, static_cast<int>(model.links().size()));
   handBoxes(*desc, model, run->boxes, run->checked_boxes);
   model.finalize();
   run->s0 = model.makeState();
@@ -378,7 +575,8 @@ struct ClosedGrasp {
   GwsResult quality;
 };
 
-ClosedGrasp closeHand(PlanRun& run, const std::vector<double>& x) {
+// reference: every point, box and query at every step (the kind before pruning; tests)
+ClosedGrasp closeHand(PlanRun& run, const std::vector<double>& x, bool reference = false) {
   const SimTK::Transform X_OH = handPoseInObject(x);
   ClosedGrasp g;
   g.q = run.posture(x);
@@ -394,20 +592,33 @@ ClosedGrasp closeHand(PlanRun& run, const std::vector<double>& x) {
     for (size_t k = 0; k < model.joints().size(); ++k)
       if (model.joints()[k].coupled && model.joints()[k].leader == j) driven[a].push_back(static_cast<int>(k));
   }
-  // the virtual contacts on links after a joint that a drives
-  std::vector<std::vector<FacePoint>> points_of(g.q.size());
+  // the links after a joint that a drives (those a moves), and the virtual contacts on them
+  std::vector<std::vector<char>> moved_by(g.q.size(), std::vector<char>(model.links().size(), 0));
   for (int a = 0; a < g.q.size(); ++a)
-    for (const FacePoint& f : run.virtual_points) {
-      const auto& path = run.joints_before_link[f.link];
-      if (std::any_of(driven[a].begin(), driven[a].end(),
-                      [&](int j) { return std::find(path.begin(), path.end(), j) != path.end(); }))
-        points_of[a].push_back(f);
+    for (size_t l = 0; l < model.links().size(); ++l) {
+      const auto& path = run.joints_before_link[l];
+      moved_by[a][l] = std::any_of(driven[a].begin(), driven[a].end(),
+                                   [&](int j) { return std::find(path.begin(), path.end(), j) != path.end(); });
     }
+  std::vector<std::vector<FacePoint>> points_of(g.q.size());
+  std::vector<std::vector<PointGroup>> groups_of(g.q.size());
+  for (int a = 0; a < g.q.size(); ++a) {
+    for (const FacePoint& f : run.virtual_points)
+      if (moved_by[a][static_cast<size_t>(f.link)]) points_of[a].push_back(f);
+    for (const PointGroup& pg : run.virtual_groups)
+      if (moved_by[a][static_cast<size_t>(pg.link)]) groups_of[a].push_back(pg);
+  }
   auto touching = [&](int a) {  // one of them is at the object
+    if (!reference) return run.anyWithin(groups_of[a], X_OH, kTouch_m);
     for (const VirtualContact& v : run.inObject(points_of[a], X_OH))
-      if (surfaceQuery(run.object, v.p_O).signed_distance_m <= kTouch_m) return true;
+      if (surfaceQueryExhaustive(run.object, v.p_O).signed_distance_m <= kTouch_m) return true;
     return false;
   };
+  // the start is legal (a kept state of finite energy): each step then changes only the
+  // links joint a moves, so only their pairs and their points against the object can
+  // become illegal (the others' poses are the same bits as at the last legal posture)
+  run.setPosture(g.q);
+  const bool incremental = !reference && run.legal(X_OH);
   for (int it = 0; it < 4000 && std::any_of(moving.begin(), moving.end(), [](bool m) { return m; }); ++it) {
     for (int a = 0; a < g.q.size(); ++a) {
       if (!moving[a]) continue;
@@ -418,17 +629,26 @@ ClosedGrasp closeHand(PlanRun& run, const std::vector<double>& x) {
       const double prev = g.q[a];
       g.q[a] = next;
       run.setPosture(g.q);
-      if (!run.legal(X_OH)) { g.q[a] = prev; moving[a] = false; continue; }
+      const bool ok = reference ? run.legalReference(X_OH) : run.legal(X_OH, incremental ? &moved_by[a] : nullptr);
+      if (!ok) { g.q[a] = prev; moving[a] = false; continue; }
       if (touching(a)) moving[a] = false;
     }
   }
   run.setPosture(g.q);
-  for (const VirtualContact& v : run.inObject(run.virtual_points, X_OH)) {
-    const SurfaceQuery sq = surfaceQuery(run.object, v.p_O);
-    if (sq.signed_distance_m > kContact_m) continue;
+  std::vector<int> index;
+  std::vector<VirtualContact> vc;
+  std::vector<SurfaceQuery> sq;
+  if (reference) {
+    vc = run.inObject(run.virtual_points, X_OH);
+    for (const VirtualContact& v : vc) sq.push_back(surfaceQueryExhaustive(run.object, v.p_O));
+  } else {
+    run.contactsWithin(X_OH, kContact_m, index, vc, sq);
+  }
+  for (size_t i = 0; i < vc.size(); ++i) {
+    if (sq[i].signed_distance_m > kContact_m) continue;
     GraspContact c;
-    c.p_O = Eigen::Vector3d(v.p_O[0], v.p_O[1], v.p_O[2]);
-    c.n_O = -Eigen::Vector3d(sq.n_O[0], sq.n_O[1], sq.n_O[2]);  // inward
+    c.p_O = Eigen::Vector3d(vc[i].p_O[0], vc[i].p_O[1], vc[i].p_O[2]);
+    c.n_O = -Eigen::Vector3d(sq[i].n_O[0], sq[i].n_O[1], sq[i].n_O[2]);  // inward
     c.mu = run.mu;
     g.contacts.push_back(c);
   }
@@ -442,7 +662,7 @@ ClosedGrasp closeHand(PlanRun& run, const std::vector<double>& x) {
 struct Execution {
   std::string status = "not_executed", reason;  // ok | failed | not_run (the config was refused) | not_executed
   double epsilon = NAN, contacts = NAN;
-  double retreat_m = 0;  // the pre-grasp backed off along -z_H (clearPreGrasp)
+  double retreat_m = 0;  // the pre-grasp backed off against the approach direction (clearPreGrasp)
   bool force_closure = false;
   bool held() const { return status == "ok" && force_closure; }
 };
@@ -462,13 +682,14 @@ double startPenetration_m(PlanRun& run, const SimTK::Vector& q, const SimTK::Tra
 
 // The legality test samples the links more coarsely than the execute config's
 // contact points: a pre-grasp where one of those starts inside the object is
-// backed off along -z_H (the approach direction), to at most kMaxRetreat_m.
+// backed off against the hand's approach direction (plan.approach_direction in H,
+// default +z_H: the BarrettHand's palm normal; LEAP's is +x_H), to at most kMaxRetreat_m.
 constexpr double kMaxRetreat_m = 5e-3, kRetreatMargin_m = 1e-4;
 SimTK::Transform clearPreGrasp(PlanRun& run, const SimTK::Vector& q, SimTK::Transform X_OH, double& retreat_m) {
   retreat_m = 0;
   for (double d = startPenetration_m(run, q, X_OH); d > 0 && retreat_m < kMaxRetreat_m; d = startPenetration_m(run, q, X_OH)) {
     const double step = std::min(d + kRetreatMargin_m, kMaxRetreat_m - retreat_m);
-    X_OH = X_OH * SimTK::Transform(SimTK::Vec3(0, 0, -step));
+    X_OH = X_OH * SimTK::Transform(step * run.back_H);
     retreat_m += step;
   }
   return X_OH;
@@ -662,6 +883,60 @@ class PlanKind : public ExperimentKind {
 };
 
 }  // namespace
+
+namespace plan_testing {
+
+FastPathComparison compareFastPaths(const Config& cfg, int states, std::uint64_t seed, int closings) {
+  std::unique_ptr<PlanRun> run = buildRun(cfg);
+  std::mt19937_64 rng(seed);
+  FastPathComparison out;
+  for (int n = 0; n < states; ++n) {
+    std::vector<double> x;
+    for (size_t i = 0; i < run->space.variables.size(); ++i) {
+      const SearchVariable& v = run->space.variables[i];
+      double lo = v.lo, hi = v.hi;
+      if (i < 3 && n % 2 == 1) lo = std::max(lo, run->cog_O[i] - 0.15), hi = std::min(hi, run->cog_O[i] + 0.15);
+      x.push_back(lo + (hi - lo) * unitUniform(rng));
+    }
+    ++out.states;
+    run->setPosture(run->posture(x));
+    const bool fast_legal = run->legal(handPoseInObject(x)), ref_legal = run->legalReference(handPoseInObject(x));
+    out.legality_mismatches += fast_legal != ref_legal ? 1 : 0;
+    const double e_fast = run->energyOf(x), e_ref = run->energyReference(x);
+    if (std::isfinite(e_fast) != std::isfinite(e_ref)) ++out.energy_mismatches;
+    else if (std::isfinite(e_fast)) out.max_energy_difference = std::max(out.max_energy_difference, std::abs(e_fast - e_ref));
+    if (!std::isfinite(e_ref)) continue;
+    ++out.legal_states;
+    if (out.closed >= closings) continue;
+    ++out.closed;
+    const ClosedGrasp a = closeHand(*run, x), b = closeHand(*run, x, true);
+    bool same = a.q.size() == b.q.size() && a.contacts.size() == b.contacts.size() &&
+                a.quality.epsilon == b.quality.epsilon && a.quality.volume == b.quality.volume;
+    for (int i = 0; same && i < a.q.size(); ++i) same = a.q[i] == b.q[i];
+    for (size_t i = 0; same && i < a.contacts.size(); ++i)
+      same = a.contacts[i].p_O == b.contacts[i].p_O && a.contacts[i].n_O == b.contacts[i].n_O;
+    out.closing_mismatches += same ? 0 : 1;
+  }
+  return out;
+}
+
+std::vector<PreGrasp> preGrasps(const Config& cfg, const std::vector<std::vector<double>>& states) {
+  std::unique_ptr<PlanRun> run = buildRun(cfg);
+  std::vector<PreGrasp> out;
+  for (const std::vector<double>& x : states) {
+    PreGrasp p;
+    const SimTK::Vector q = run->posture(x);
+    const SimTK::Transform X_OH = handPoseInObject(x);
+    p.penetration_before_m = startPenetration_m(*run, q, X_OH);
+    const SimTK::Transform X_OH_clear = clearPreGrasp(*run, q, X_OH, p.retreat_m);
+    p.displacement_H = ~X_OH.R() * (X_OH_clear.p() - X_OH.p());
+    p.penetration_after_m = startPenetration_m(*run, q, X_OH_clear);
+    out.push_back(p);
+  }
+  return out;
+}
+
+}  // namespace plan_testing
 
 const ExperimentKind& planKind() {
   static const PlanKind kind;
