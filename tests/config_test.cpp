@@ -284,3 +284,19 @@ TEST(Config, HandHandContactIsOptInAndChecked) {
   const std::string apart = errorOf(kHand + "contact_model:\n  hand_hand: {min_joints_apart: 0}\n");
   EXPECT_NE(apart.find("contact_model.hand_hand.min_joints_apart"), std::string::npos) << apart;
 }
+
+// Every shipped config parses, its kind's sections included (a regression: a section a
+// kind does not take, added to leap_plan_mug.yaml, was caught only by running it).
+TEST(Config, EveryShippedConfigLoads) {
+  int n = 0;
+  for (const auto& e : std::filesystem::directory_iterator(std::string(HANDSIM_SOURCE_DIR) + "/experiments/configs")) {
+    if (e.path().extension() != ".yaml") continue;
+    ++n;
+    try {
+      loadConfig(e.path().string());
+    } catch (const std::exception& ex) {
+      ADD_FAILURE() << e.path().filename() << ": " << ex.what();
+    }
+  }
+  EXPECT_GE(n, 20);
+}

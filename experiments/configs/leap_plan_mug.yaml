@@ -41,9 +41,6 @@ objects:
     stiffness_N_per_m: 20000      # the dynamics of plan.execute (as leap_grasp_mug.yaml)
     damping_N_s_per_m: 20
     fixed: true
-contact_model:
-  hand_hand: {}                   # links two or more joints apart push each other apart
-                                  # (contact/hand_hand_contact.h; defaults: 1e5 N/m, mu 0.5)
 contact_points:                   # virtual contacts: every face of every link's collision shapes
   links: []
   spacing_mm: 10
