@@ -12,14 +12,15 @@ namespace {
 // τ_k = τ_hold,k + kp (q_k* − q_k) − kd q̇_k on each actuated coordinate.
 class HoldServo : public SimTK::Force::Custom::Implementation {
  public:
-  HoldServo(const HandModel& model, SimTK::Vector q_ref, SimTK::Vector tau, double kp, double kd)
-      : model_(model), q_ref_(std::move(q_ref)), tau_(std::move(tau)), kp_(kp), kd_(kd) {}
+  HoldServo(const HandModel& model, SimTK::Vector q_ref, SimTK::Vector tau, std::vector<double> kp, std::vector<double> kd)
+      : model_(model), q_ref_(std::move(q_ref)), tau_(std::move(tau)), kp_(std::move(kp)), kd_(std::move(kd)) {}
   void calcForce(const SimTK::State& s, SimTK::Vector_<SimTK::SpatialVec>&, SimTK::Vector_<SimTK::Vec3>&,
                  SimTK::Vector& mobilityForces) const override {
     const SimTK::Vector q = getActuatedQ(model_, s), u = getActuatedU(model_, s);
     for (int k = 0; k < model_.numActuated(); ++k) {
       const JointInfo& j = model_.joints()[static_cast<size_t>(model_.actuatedJoints()[static_cast<size_t>(k)])];
-      const double tau = tau_[k] + kp_ * (q_ref_[k] - q[k]) - kd_ * u[k];
+      const size_t i = static_cast<size_t>(k);
+      const double tau = tau_[k] + kp_[i] * (q_ref_[k] - q[k]) - kd_[i] * u[k];
       model_.matter().getMobilizedBody(j.mobod).applyOneMobilityForce(s, SimTK::MobilizerUIndex(0), tau, mobilityForces);
     }
   }
@@ -28,7 +29,7 @@ class HoldServo : public SimTK::Force::Custom::Implementation {
  private:
   const HandModel& model_;
   SimTK::Vector q_ref_, tau_;
-  double kp_, kd_;
+  std::vector<double> kp_, kd_;
 };
 
 void checkOptions(const HandModel& model, const SimTK::Vector& q, const SimTK::Vector& tau, const HoldTestOptions& o) {
@@ -38,7 +39,12 @@ void checkOptions(const HandModel& model, const SimTK::Vector& q, const SimTK::V
   for (double v : {o.g_test_m_per_s2, o.hold_s, o.sample_dt_s, o.strict_displacement_m, o.strict_rotation_rad,
                    o.bench_displacement_m, o.bench_rotation_rad})
     if (!(v > 0) || !std::isfinite(v)) throw std::invalid_argument("grasp validation: durations and thresholds must be finite and > 0");
-  if (!(o.kp >= 0) || !(o.kd >= 0)) throw std::invalid_argument("grasp validation: kp and kd must be >= 0");
+  for (const std::vector<double>* g : {&o.kp, &o.kd}) {
+    if (!g->empty() && g->size() != static_cast<size_t>(model.numActuated()))
+      throw std::invalid_argument("grasp validation: kp and kd need one gain per actuated joint (or none)");
+    for (double x : *g)
+      if (!(x >= 0) || !std::isfinite(x)) throw std::invalid_argument("grasp validation: kp and kd must be finite and >= 0");
+  }
 }
 
 // One continuation from the released state s0 with disturbance k enabled (the others off).
@@ -87,7 +93,9 @@ HoldTestResult validateGraspHold(const HandDescription& desc, const ModelOptions
   HandModel model(desc, mo);
   checkOptions(model, q_hand, tau_hold, o);
   ContactModel contact(model, {object}, points, contact_options);
-  SimTK::Force::Custom(model.forces(), new HoldServo(model, q_hand, tau_hold, o.kp, o.kd));
+  const size_t na = static_cast<size_t>(model.numActuated());
+  SimTK::Force::Custom(model.forces(), new HoldServo(model, q_hand, tau_hold, o.kp.empty() ? std::vector<double>(na, 3.0) : o.kp,
+                                                     o.kd.empty() ? std::vector<double>(na, 0.05) : o.kd));
   const SimTK::MobilizedBody& body = model.matter().getMobilizedBody(contact.objects().front().mobod);
   const SimTK::Vec3 p_OCom = objectCenterOfMass(object);
   // F = m g_test d at the centre of mass, one element per direction

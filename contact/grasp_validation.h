@@ -12,6 +12,8 @@
 #include <string>
 #include <vector>
 
+#include <cmath>
+
 #include "contact/contact_force.h"
 #include "model/hand_model.h"
 #include "sim/integrators.h"
@@ -24,7 +26,9 @@ struct HoldTestOptions {
   double sample_dt_s = 0.01;            ///< displacement and rotation checked at these samples
   double strict_displacement_m = 0.02, strict_rotation_rad = 15 * M_PI / 180;
   double bench_displacement_m = 0.10, bench_rotation_rad = M_PI;  ///< DexGraspBench's thresholds
-  double kp = 3, kd = 0.05;             ///< hold servo per actuated joint (N m/rad, N m s/rad or N/m, N s/m)
+  /// Hold servo gains per actuated joint (N m/rad and N m s/rad, or N/m and N s/m); empty:
+  /// 3 and 0.05 for every joint.
+  std::vector<double> kp, kd;
   SimulationOptions sim;                ///< integrator, accuracy (t_final_s, sample_dt_s, events are set here)
 };
 

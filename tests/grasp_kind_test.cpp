@@ -643,3 +643,45 @@ TEST(GraspKind, SampleQualityIsTheFullHullsAndReusedOnlyWithinTolerance) {
 
 }  // namespace
 }  // namespace handsim
+
+namespace handsim {
+namespace {
+
+// grasp.validate on the BarrettHand mug grasp: six continuations from the closed grasp,
+// one row each in validation.csv; the metrics are those rows' summary (all six strict
+// passes <=> success), the run is deterministic, and a fixed object without a mass is a
+// config error naming objects.0.mass_kg. (The physics of the test: grasp_validation_test.)
+TEST(GraspKind, ValidateReleasesTheObjectAndPushesItSixWays) {
+  YAML::Node root = shipped();
+  root["objects"][0]["mass_kg"] = 0.3;
+  root["grasp"]["validate"]["hold_s"] = 0.3;
+  const std::string a = tempDir("validate_a"), b = tempDir("validate_b");
+  const RunOutcome ra = run(root, a);
+  ASSERT_TRUE(ra.ok) << ra.reason;
+  const auto rows = test::csvRows(a + "/validation.csv");
+  ASSERT_EQ(rows.size(), 6u);
+  int strict = 0, bench = 0;
+  double max_mm = 0;
+  for (const auto& r : rows) {
+    strict += std::stoi(r.at("pass_strict"));
+    bench += std::stoi(r.at("pass_bench"));
+    max_mm = std::max(max_mm, std::stod(r.at("max_displacement_mm")));
+    EXPECT_GT(std::stoi(r.at("contacts_at_end")), 0) << r.at("direction");  // the mug stays in the hand
+  }
+  const json meta = readJson(a + "/meta.json");
+  EXPECT_EQ(meta["metrics"]["directions_passed"].get<int>(), strict);
+  EXPECT_EQ(meta["metrics"]["directions_passed_bench"].get<int>(), bench);
+  EXPECT_EQ(meta["metrics"]["success"].get<int>(), strict == 6 ? 1 : 0);
+  EXPECT_DOUBLE_EQ(meta["metrics"]["max_displacement_mm"].get<double>(), max_mm);
+  EXPECT_GT(meta["metrics"]["initial_penetration_mm"].get<double>(), 0);
+  EXPECT_LT(meta["metrics"]["initial_penetration_mm"].get<double>(), 1.0);  // the field's 1 mm
+  const RunOutcome rb = run(root, b);
+  ASSERT_TRUE(rb.ok);
+  EXPECT_EQ(test::slurp(a + "/validation.csv"), test::slurp(b + "/validation.csv"));
+  YAML::Node massless = shipped();
+  massless["grasp"]["validate"] = YAML::Node(YAML::NodeType::Map);
+  EXPECT_NE(errorOf(massless).find("objects.0.mass_kg"), std::string::npos) << errorOf(massless);
+}
+
+}  // namespace
+}  // namespace handsim

@@ -66,8 +66,8 @@ HoldTestResult hold(const Scene& sc) {
   const double delta = sc.squeeze_N / (32 * sc.stiffness_N_per_m), q = (kGap_m - 0.02) / 2 + delta;
   SimTK::Vector q_hand(2, q), tau(2, sc.squeeze_N);
   HoldTestOptions o;
-  o.kp = 200;  // N/m about the squeezed position
-  o.kd = 2;
+  o.kp = {200, 200};  // N/m about the squeezed position
+  o.kd = {2, 2};
   o.sim.accuracy = sc.accuracy;
   o.hold_s = sc.hold_s;
   return validateGraspHold(desc, mo, box, points, co, q_hand, tau, o);

@@ -7,6 +7,7 @@
 #include "contact/contact_object.h"
 #include "contact/friction_table.h"
 #include "contact/grasp_wrench_space.h"
+#include "contact/grasp_validation.h"
 #include "contact/link_contact_points.h"
 #include "control/auto_grasp.h"
 #include "control/grip_force.h"
@@ -40,8 +41,18 @@ struct AutoGraspConfig {
   std::optional<double> reverse_at_s;
 };
 
+// grasp.validate: the success test after the close (contact/grasp_validation.h).
+struct ValidateConfig {
+  double g_test_m_per_s2 = 9.81;
+  double hold_s = 1;
+  double sample_interval_s = 0.01;
+  double strict_displacement_m = 0.02, strict_rotation_rad = 15 * M_PI / 180;
+  double bench_displacement_m = 0.10, bench_rotation_rad = M_PI;
+};
+
 struct GraspConfig : KindConfig {
   GraspMaterials materials;
+  std::optional<ValidateConfig> validate;
   std::string friction = "table";                     ///< table | object
   AutoGraspConfig auto_grasp;
   std::optional<GripForceConfig> grip_force;
@@ -85,8 +96,18 @@ Section<GraspConfig> graspSection() {
       .names("breakaway", &A::breakaway)
       .num("breakaway_torque_Nm", &A::breakaway_torque_Nm, 0.3, Check::NonNegative)
       .optNum("reverse_at_s", &A::reverse_at_s, Check::Positive);
+  using V = ValidateConfig;
+  Section<V> v;
+  v.num("g_test_m_per_s2", &V::g_test_m_per_s2, 9.81, Check::Positive)
+      .num("hold_s", &V::hold_s, 1, Check::Positive)
+      .num("sample_interval_s", &V::sample_interval_s, 0.01, Check::Positive)
+      .num("strict_displacement_mm", &V::strict_displacement_m, 20, Check::Positive, kMm)
+      .num("strict_rotation_deg", &V::strict_rotation_rad, 15, Check::Positive, kDeg)
+      .num("bench_displacement_mm", &V::bench_displacement_m, 100, Check::Positive, kMm)
+      .num("bench_rotation_deg", &V::bench_rotation_rad, 180, Check::Positive, kDeg);
   Section<GraspConfig> s;
   s.sub("materials", &GraspConfig::materials, m)
+      .optSub("validate", &GraspConfig::validate, v)
       .choice("friction", &GraspConfig::friction, "table", {"table", "object"})
       .sub("auto_grasp", &GraspConfig::auto_grasp, a)
       .optSub("grip_force", &GraspConfig::grip_force, gripForceSection())
@@ -116,6 +137,13 @@ struct GraspRun : ExperimentRun {
   CsvTable quality, contact_rows;
   QualityCache quality_cache;
   long quality_evaluations = 0;
+  // grasp.validate: what the success test rebuilds (a new model with the object free)
+  std::shared_ptr<const HandDescription> desc;
+  ModelOptions model_options;
+  std::vector<ContactPointSpec> points;
+  ContactObjectSpec object;
+  ContactOptions contact_options;
+  SimulationOptions sim_options;
 
   const HandModel& model() const override { return *plant; }
   SimTK::State& state() override { return s0; }
@@ -123,6 +151,8 @@ struct GraspRun : ExperimentRun {
   std::vector<std::string> columns() const override;
   void sample(const SimTK::State& s, double* row) override;
   void finish(const SimTK::State* final_state, RunResults& out) override;
+  /// grasp.validate: the six continuations from the final state; validation.csv, metrics.
+  void validate(const SimTK::State& s, RunResults& out) const;
   /// The active contacts of `rep` (contacts->report(s)) in the object frame; `which`: their report indices.
   std::vector<GraspContact> activeContacts(const SimTK::State& s, const std::vector<ContactReport>& rep,
                                            std::vector<int>* which = nullptr) const;
@@ -253,6 +283,8 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
   std::vector<ContactPointSpec> points = sampledContactPoints(cfg, *desc, frictionOf(cfg, *desc), &run->point_link);
   for (const auto& p : points) run->point_mu.push_back(p.mu_static >= 0 ? p.mu_static : cfg.objects[0].mu);
   const ContactObjectSpec obj = toContactObjectSpec(cfg.objects[0]);
+  if (run->gc->validate && !(obj.mass_kg > 0 && cfg.objects[0].mass_kg > 0))
+    configFail(cfg, "objects.0.mass_kg", "grasp.validate releases the object: give its mass (> 0)");
   run->max_radius_m = objectMaxRadius(obj);
   run->p_OCog = eig(objectCenterOfMass(obj));
   SimTK::Vector q0, u0;
@@ -265,6 +297,17 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
     configFail(cfg, run->grasp ? "grasp.auto_grasp" : "objects.0", e.what());
   }
   if (run->gc->grip_force) addGripForce(cfg, *run);
+  if (run->gc->validate) {
+    run->desc = desc;
+    run->model_options = modelOptions(cfg.hand);
+    run->points = points;
+    run->object = obj;
+    run->contact_options = contactOptions(cfg.contact_model);
+    run->sim_options.accuracy = cfg.integrator.accuracy;
+    run->sim_options.abs_tolerance_scale = cfg.integrator.abs_tolerance_scale;
+    run->sim_options.min_step_s = cfg.integrator.min_step_s;
+    run->sim_options.max_steps = cfg.integrator.max_steps;
+  }
   model.finalize();
   run->s0 = model.makeState();
   setActuatedQ(model, run->s0, q0);
@@ -427,6 +470,48 @@ ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsRe
   return qj;
 }
 
+// grasp.validate: from the closed grasp, the object released and pushed along ±x, ±y, ±z
+// (contact/grasp_validation.h); each motor holds its final torque with its servo gains.
+void GraspRun::validate(const SimTK::State& s, RunResults& out) const {
+  const ValidateConfig& v = *gc->validate;
+  const AutoGraspConfig& a = gc->auto_grasp;
+  const AutoGraspStatus st = grasp->status(s);
+  HoldTestOptions o;
+  o.g_test_m_per_s2 = v.g_test_m_per_s2;
+  o.hold_s = v.hold_s;
+  o.sample_dt_s = v.sample_interval_s;
+  o.strict_displacement_m = v.strict_displacement_m;
+  o.strict_rotation_rad = v.strict_rotation_rad;
+  o.bench_displacement_m = v.bench_displacement_m;
+  o.bench_rotation_rad = v.bench_rotation_rad;
+  o.sim = sim_options;
+  SimTK::Vector tau(static_cast<int>(motors.size()));
+  for (size_t k = 0; k < motors.size(); ++k) {
+    tau[static_cast<int>(k)] = st.motors[k].tau;
+    o.kp.push_back(motor_prismatic[k] ? a.kp_N_per_m : a.kp_Nm_per_rad);
+    o.kd.push_back(motor_prismatic[k] ? a.kd_Ns_per_m : a.kd_Nms_per_rad);
+  }
+  const HoldTestResult r = validateGraspHold(*desc, model_options, object, points, contact_options, getActuatedQ(*plant, s), tau, o);
+  CsvTable t;
+  t.header = {"direction", "max_displacement_mm", "max_rotation_deg", "final_displacement_mm", "contacts_at_end",
+              "pass_strict", "pass_bench"};
+  int bench = 0;
+  for (const HoldDirection& d : r.directions) {
+    t.rowText({d.name, formatDouble(d.max_displacement_m / kMm), formatDouble(d.max_rotation_rad / kDeg),
+                      formatDouble(d.final_displacement_m / kMm), std::to_string(d.contacts_at_end),
+                      d.pass_strict ? "1" : "0", d.pass_bench ? "1" : "0"});
+    bench += d.pass_bench;
+    if (d.status != "ok") out.warnings.push_back("grasp.validate " + d.name + ": " + d.status);
+  }
+  out.files.emplace_back("validation.csv", t.text());
+  out.metrics["success"] = r.success ? 1 : 0;
+  out.metrics["directions_passed"] = r.directions_passed;
+  out.metrics["directions_passed_bench"] = bench;
+  out.metrics["max_displacement_mm"] = r.max_displacement_m / kMm;
+  out.metrics["max_rotation_deg"] = r.max_rotation_rad / kDeg;
+  out.metrics["initial_penetration_mm"] = r.initial_penetration_m / kMm;
+}
+
 void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
   out.files.emplace_back("grasp.csv", quality.text());
   out.files.emplace_back("contacts.csv", contact_rows.text());
@@ -448,6 +533,7 @@ void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
                  {"min_facet_margin", numberOrNull(q.min_facet_margin)}, {"num_contacts", qj["contacts"].size()},
                  {"links_in_contact", links.size()}, {"breakaways", breakaways}, {"first_breakaway_s", numberOrNull(first)}};
   out.meta["contact_points"] = contacts->numPoints();
+  if (gc->validate) validate(s, out);
   if (contacts->numHandHandPairs() > 0) {
     // hand-hand contact at the end: pairs in contact, the deepest, the total normal force
     double deepest_m = 0, fn_N = 0;
