@@ -2,13 +2,14 @@
 # Soak: 2000 short runs in one `handsim sweep --jobs 2`. Samples the process's
 # resident memory (VmRSS) and open file descriptors once the first runs are done
 # and again near the end (both should be flat: no leak per run), and the runs/s.
-# Usage: bench/soak.sh [HANDSIM_CLI] [RUNS]    (default build/handsim_cli, 2000)
+# Usage: bench/soak.sh [HANDSIM_CLI] [RUNS]    (default build/handsim, 2000)
 # Prints one line per figure and writes bench/results/soak.txt (and every sample,
 # "time_s runs_done rss_kB fds", to bench/results/soak_samples.txt).
+# The peak memory against the sweep's size (500 to 100,000 of these runs): bench/sweep_memory.sh.
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(dirname "$HERE")"
-CLI="${1:-$ROOT/build/handsim_cli}"
+CLI="${1:-$ROOT/build/handsim}"
 RUNS="${2:-2000}"
 TMP="$(mktemp -d)"
 trap 'rm -rf "$TMP"' EXIT

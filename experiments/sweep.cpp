@@ -34,30 +34,32 @@ std::string runId(const std::vector<std::pair<std::string, std::string>>& params
   return fnv1a64Hex(text);
 }
 
+SweepRun sweepRunAt(const SweepConfig& s, size_t k) {
+  const size_t np = s.parameters.size();
+  SweepRun r;
+  r.index = static_cast<int>(k);
+  std::vector<size_t> pick(np);
+  // product: last parameter fastest
+  size_t rem = k;
+  for (size_t p = np; p-- > 0;) {
+    const size_t m = s.parameters[p].size();
+    pick[p] = s.mode == "zip" ? k : rem % m;
+    if (s.mode != "zip") rem /= m;
+  }
+  r.params.reserve(np);
+  for (size_t p = 0; p < np; ++p) r.params.emplace_back(s.parameters[p].path, s.parameters[p].value(pick[p]));
+  r.id = runId(r.params);
+  return r;
+}
+
 std::vector<SweepRun> expandSweep(const SweepConfig& s, size_t max_runs) {
   std::vector<SweepRun> runs;
   const size_t n = sweepSize(s);
   if (n == 0) return runs;
   if (n > max_runs)
     throw ConfigError("sweep has " + std::to_string(n) + " runs, more than the limit " + std::to_string(max_runs));
-  const size_t np = s.parameters.size();
   runs.reserve(n);
-  for (size_t k = 0; k < n; ++k) {
-    SweepRun r;
-    r.index = static_cast<int>(k);
-    size_t rem = k;
-    std::vector<size_t> pick(np);
-    // product: last parameter fastest
-    for (size_t p = np; p-- > 0;) {
-      const size_t m = s.parameters[p].size();
-      pick[p] = s.mode == "zip" ? k : rem % m;
-      if (s.mode != "zip") rem /= m;
-    }
-    for (size_t p = 0; p < np; ++p)
-      r.params.emplace_back(s.parameters[p].path, s.parameters[p].value(pick[p]));
-    r.id = runId(r.params);
-    runs.push_back(std::move(r));
-  }
+  for (size_t k = 0; k < n; ++k) runs.push_back(sweepRunAt(s, k));
   return runs;
 }
 

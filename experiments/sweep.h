@@ -21,6 +21,10 @@ std::vector<SweepRun> expandSweep(const SweepConfig& sweep, size_t max_runs = 10
 /// Number of runs without expanding them.
 size_t sweepSize(const SweepConfig& sweep);
 
+/// Run `index` (< sweepSize) of the sweep, as expandSweep(sweep)[index] but without
+/// expanding the others: a sweep keeps no list of its runs.
+SweepRun sweepRunAt(const SweepConfig& sweep, size_t index);
+
 /// 16 hex digits of FNV-1a-64 over "path=value\n" for each parameter: the same
 /// parameters give the same id on every machine and in every order of execution.
 std::string runId(const std::vector<std::pair<std::string, std::string>>& params);

@@ -4,13 +4,16 @@
 #include <cerrno>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <cstdlib>
-#include <map>
+#include <functional>
+#include <exception>
 #include <new>
+#include <optional>
 #include <stdexcept>
 #include <mutex>
 #include <nlohmann/json.hpp>
@@ -49,44 +52,75 @@ ordered_json readMeta(const fs::path& dir) {
   }
 }
 
-// summary.csv from the finished runs, in sweep order.
-void writeSummary(const ordered_json& sweep, const std::map<int, ordered_json>& metas, const fs::path& out) {
-  std::string s = "run_index,run_id";
-  for (const auto& p : sweep["parameters"]) s += "," + csvField(p.get<std::string>());
-  s += ",status,t_end_s";
-  // the kind's metrics: every name any run reported, in order of first appearance (sweep order)
-  std::vector<std::string> names;
-  for (const auto& [index, meta] : metas)
-    if (meta.contains("metrics") && meta["metrics"].is_object())
-      for (const auto& kv : meta["metrics"].items())
-        if (std::find(names.begin(), names.end(), kv.key()) == names.end()) names.push_back(kv.key());
-  for (const auto& m : names) s += "," + m;
-  s += ",reason\n";
-  for (const auto& [index, meta] : metas) {
-    s += std::to_string(index) + "," + meta["run_id"].get<std::string>();
-    for (const auto& v : meta["sweep"]["values"]) s += "," + csvField(v.get<std::string>());
-    s += "," + meta["status"].get<std::string>() + "," + jsonNumberText(meta["t_end_s"]);
-    for (const auto& m : names) s += "," + jsonNumberText(meta["metrics"].value(m, ordered_json()));
-    s += "," + csvField(meta.value("reason", "")) + "\n";
-  }
-  writeFileAtomic((out / "summary.csv").string(), s, (out / "summary.partial.csv").string());
+// A finished run's metric names not yet in `names`, appended in its order: the metric
+// columns are every name any run reported, in order of first appearance (sweep order).
+void addMetricNames(const ordered_json& meta, std::vector<std::string>& names) {
+  if (!meta.contains("metrics") || !meta["metrics"].is_object()) return;
+  for (const auto& kv : meta["metrics"].items())
+    if (std::find(names.begin(), names.end(), kv.key()) == names.end()) names.push_back(kv.key());
 }
 
-ordered_json sweepJson(const std::string& config_path, const SweepConfig& sc, const std::vector<SweepRun>& runs) {
-  ordered_json j;
-  j["config"] = fs::weakly_canonical(config_path).string();
-  j["mode"] = sc.mode;
-  ordered_json params = ordered_json::array();
-  for (const auto& p : sc.parameters) params.push_back(p.path);
-  j["parameters"] = params;
-  j["total_runs"] = runs.size();
-  ordered_json list = ordered_json::array();
-  for (const auto& r : runs) {
-    ordered_json values = ordered_json::array();
-    for (const auto& kv : r.params) values.push_back(kv.second);
-    list.push_back({{"index", r.index}, {"id", r.id}, {"values", values}});
+// A finished run's row of summary.csv with the metric columns `names` ("nan": not reported).
+std::string summaryRow(int index, const ordered_json& meta, const std::vector<std::string>& names) {
+  std::string row = std::to_string(index) + "," + meta["run_id"].get<std::string>();
+  for (const auto& v : meta["sweep"]["values"]) row += "," + csvField(v.get<std::string>());
+  row += "," + meta["status"].get<std::string>() + "," + jsonNumberText(meta["t_end_s"]);
+  const ordered_json none;
+  const bool has_metrics = meta.contains("metrics") && meta["metrics"].is_object();
+  for (const auto& m : names) row += "," + jsonNumberText(has_metrics ? meta["metrics"].value(m, none) : none);
+  return row + "," + csvField(meta.value("reason", "")) + "\n";
+}
+
+// summary.csv's text. meta(k) gives the index and meta.json of the k-th of `count` runs
+// in sweep order (null json: not finished). The meta.json files are read twice, one at
+// a time (first the metric columns and the text's size, then the rows), so that the
+// text is all the memory this takes: no run's meta.json nor row is kept. `rows` is set
+// to the number of runs listed.
+std::string summaryText(const std::vector<std::string>& parameters, size_t count,
+                        const std::function<std::pair<int, ordered_json>(size_t)>& meta, size_t& rows) {
+  std::vector<bool> finished(count, false);
+  std::vector<std::string> names;
+  size_t row_bytes = 0, metric_cells = 0, seen = 0;
+  for (size_t k = 0; k < count; ++k) {
+    const auto [index, m] = meta(k);
+    if (m.is_null()) continue;
+    finished[k] = true;
+    addMetricNames(m, names);
+    // its row with the columns known so far; the later ones are ",nan" in it
+    row_bytes += summaryRow(index, m, names).size();
+    metric_cells += names.size();
+    ++seen;
   }
-  j["runs"] = list;
+  std::string header = "run_index,run_id";
+  for (const auto& p : parameters) header += "," + csvField(p);
+  header += ",status,t_end_s";
+  for (const auto& m : names) header += "," + m;
+  header += ",reason\n";
+  std::string s;
+  s.reserve(header.size() + row_bytes + std::string(",nan").size() * (seen * names.size() - metric_cells));
+  s += header;
+  rows = 0;
+  for (size_t k = 0; k < count; ++k) {
+    if (!finished[k]) continue;
+    const auto [index, m] = meta(k);
+    if (m.is_null()) continue;  // another process is doing it again
+    s += summaryRow(index, m, names);
+    ++rows;
+  }
+  return s;
+}
+
+void writeSummary(const std::string& text, const fs::path& out) {
+  writeFileAtomic((out / "summary.csv").string(), text, (out / "summary.partial.csv").string());
+}
+
+ordered_json runJson(const SweepRun& r) {
+  ordered_json values = ordered_json::array();
+  for (const auto& kv : r.params) values.push_back(kv.second);
+  ordered_json j;
+  j["index"] = r.index;
+  j["id"] = r.id;
+  j["values"] = values;
   return j;
 }
 
@@ -120,16 +154,33 @@ long exitAfterRuns() {
   return v ? std::atol(v) : -1;
 }
 
-// The validated sweep: every run's config parsed before anything is written.
+// The validated sweep. Every run's config was parsed (and, for this process's runs,
+// checked against the model) before anything is written, and then dropped: a run's
+// config (tens of kB of YAML trees) is resolved again from the file's tree and the
+// run's index when its turn comes. A sweep keeps no per-run config, nor a list of its
+// runs (sweepRunAt makes one from the spec): its memory does not grow with its size.
 struct PreparedSweep {
-  std::vector<SweepRun> runs;
-  std::vector<Config> configs;
-  ordered_json sweep;  ///< sweep.json
+  std::string config_path;
+  YAML::Node root;  ///< the config file's tree, sweep: section included
+  SweepConfig spec;
+  size_t total = 0;
 };
 
+// The config of run `r`. Throws ConfigError naming the run.
+Config resolveRun(const PreparedSweep& p, const SweepRun& r) {
+  const YAML::Node tree = applySweepRun(p.root, r);
+  try {
+    return parseConfig(tree, p.config_path);
+  } catch (const ConfigError& e) {
+    throw ConfigError(std::string(e.what()) + " (in sweep run " + std::to_string(r.index) + ")");
+  }
+}
+
 PreparedSweep prepareSweep(const std::string& config_path, const SweepOptions& opt) {
-  const YAML::Node root = readConfigYaml(config_path);
-  const Config base = parseConfig(root, config_path);
+  PreparedSweep p;
+  p.config_path = config_path;
+  p.root = readConfigYaml(config_path);
+  const Config base = parseConfig(p.root, config_path);
   if (!base.sweep.present) throw ConfigError(config_path + ": no 'sweep:' section (use `handsim run` for one run)");
   const size_t n = sweepSize(base.sweep);
   if (n > opt.max_runs_without_yes && !opt.yes) {
@@ -140,34 +191,95 @@ PreparedSweep prepareSweep(const std::string& config_path, const SweepOptions& o
                       std::to_string(static_cast<long long>(est_bytes / 1e9)) +
                       " GB); pass --yes to run more than " + std::to_string(opt.max_runs_without_yes));
   }
-  // every run's config is parsed and held before the first run (tens of kB each): a hard bound
+  // a hard bound: sweep.json and summary.csv are built whole in memory (~0.3 kB a run),
+  // and every run is one folder of DIR/runs
   constexpr size_t kMaxSweepRuns = 100000;
   if (n > kMaxSweepRuns)
     throw ConfigError(config_path + ": sweep has " + std::to_string(n) + " runs: at most " + std::to_string(kMaxSweepRuns) +
                       " in one sweep, even with --yes (split it into several configs)");
-  PreparedSweep p;
-  p.runs = expandSweep(base.sweep);
-  // Validate every run's config before writing anything.
-  p.configs.reserve(p.runs.size());
-  for (const auto& r : p.runs) {
-    const YAML::Node tree = applySweepRun(root, r);
+  p.spec = base.sweep;
+  p.total = n;
+  // Validate every run's config before writing anything, one run at a time (none is
+  // kept). As ever, a config error of any run is reported before the model-level checks
+  // (names, limits, reachability) of the runs this process will do: the first of each.
+  std::exception_ptr model_error;
+  for (size_t i = 0; i < n; ++i) {
+    const SweepRun r = sweepRunAt(p.spec, i);
+    const Config cfg = resolveRun(p, r);
+    if (model_error || (opt.shard && !opt.shard->contains(r))) continue;
     try {
-      p.configs.push_back(parseConfig(tree, config_path));
+      validateExperiment(cfg);
     } catch (const ConfigError& e) {
-      throw ConfigError(std::string(e.what()) + " (in sweep run " + std::to_string(r.index) + ")");
+      model_error = std::make_exception_ptr(ConfigError(std::string(e.what()) + " (in sweep run " + std::to_string(r.index) + ")"));
+    } catch (...) {
+      model_error = std::current_exception();
     }
   }
-  // Model-level checks (names, limits, reachability) for every run this process will do.
-  for (size_t i = 0; i < p.runs.size(); ++i) {
-    if (opt.shard && !opt.shard->contains(p.runs[i])) continue;
-    try {
-      validateExperiment(p.configs[i]);
-    } catch (const ConfigError& e) {
-      throw ConfigError(std::string(e.what()) + " (in sweep run " + std::to_string(p.runs[i].index) + ")");
-    }
-  }
-  p.sweep = sweepJson(config_path, base.sweep, p.runs);
+  if (model_error) std::rethrow_exception(model_error);
   return p;
+}
+
+// sweep.json's text, as ordered_json::dump(2) of {config, mode, parameters, total_runs,
+// runs: [{index, id, values}...]} + "\n", made one run at a time.
+std::string sweepJsonText(const PreparedSweep& p) {
+  ordered_json head;
+  head["config"] = fs::weakly_canonical(p.config_path).string();
+  head["mode"] = p.spec.mode;
+  ordered_json params = ordered_json::array();
+  for (const auto& sp : p.spec.parameters) params.push_back(sp.path);
+  head["parameters"] = params;
+  head["total_runs"] = p.total;
+  head["runs"] = ordered_json::array();
+  std::string s = head.dump(2);
+  const std::string empty_tail = "[]\n}";
+  if (p.total == 0 || s.size() < empty_tail.size() || s.compare(s.size() - empty_tail.size(), empty_tail.size(), empty_tail) != 0)
+    return s + "\n";
+  s.resize(s.size() - empty_tail.size());
+  // a run's object, indented to its depth in sweep.json (2 levels of 2 spaces), and ",\n"
+  const std::string indent = "    ";
+  const auto runText = [&](size_t i) { return runJson(sweepRunAt(p.spec, i)).dump(2); };
+  size_t bytes = s.size() + 2 + std::string("  ]\n}\n").size();
+  for (size_t i = 0; i < p.total; ++i) {
+    const std::string one = runText(i);
+    bytes += indent.size() * (1 + std::count(one.begin(), one.end(), '\n')) + one.size() + 2;
+  }
+  s.reserve(bytes);  // the text once, not a doubling buffer
+  s += "[\n";
+  for (size_t i = 0; i < p.total; ++i) {
+    const std::string one = runText(i);
+    s += indent;
+    for (const char c : one) {
+      s += c;
+      if (c == '\n') s += indent;
+    }
+    s += i + 1 < p.total ? ",\n" : "\n";
+  }
+  s += "  ]\n}\n";
+  return s;
+}
+
+// True if sweep.json's `text` lists the runs of this sweep (index, id, values: the
+// config's path may differ). Parsed one run at a time: each is compared and dropped.
+bool listsSameRuns(const std::string& text, const PreparedSweep& p) {
+  bool in_runs = false, runs_seen = false, same = true;
+  size_t k = 0;
+  const ordered_json::parser_callback_t compare = [&](int depth, ordered_json::parse_event_t event, ordered_json& parsed) {
+    if (depth == 1 && event == ordered_json::parse_event_t::key) {
+      in_runs = parsed == "runs";
+      runs_seen = runs_seen || in_runs;
+    } else if (in_runs && depth == 1 && event == ordered_json::parse_event_t::value) {
+      same = false;  // "runs" is not a list
+    } else if (in_runs && depth == 2 &&
+               (event == ordered_json::parse_event_t::object_end || event == ordered_json::parse_event_t::array_end ||
+                event == ordered_json::parse_event_t::value)) {
+      same = same && k < p.total && parsed == runJson(sweepRunAt(p.spec, k));
+      ++k;
+      return false;  // compared: not kept
+    }
+    return true;
+  };
+  const ordered_json rest = ordered_json::parse(text, compare);  // sweep.json without its runs
+  return same && runs_seen && k == p.total;
 }
 
 // Creates DIR/runs and DIR/sweep.json. Race-free when several shards start at
@@ -177,11 +289,9 @@ void initSweepDir(const PreparedSweep& p, const std::string& out_dir) {
   const fs::path out(out_dir);
   fs::create_directories(out / "runs");
   const fs::path sweep_file = out / "sweep.json";
-  if (!writeFileIfAbsent(sweep_file.string(), p.sweep.dump(2) + "\n")) {
-    const ordered_json old = ordered_json::parse(readFile(sweep_file.string()));
-    if (old["runs"] != p.sweep["runs"])
-      throw ConfigError(out_dir + " holds a different sweep (sweep.json differs); use another --out");
-  }
+  const bool created = writeFileIfAbsent(sweep_file.string(), sweepJsonText(p));  // (the text is freed here)
+  if (!created && !listsSameRuns(readFile(sweep_file.string()), p))
+    throw ConfigError(out_dir + " holds a different sweep (sweep.json differs); use another --out");
 }
 
 // True if "<host>.<pid>" names a process that may still be running: another
@@ -202,7 +312,7 @@ bool tagMayBeAlive(const std::string& tag, const std::string& my_host) {
 size_t prepareSweepDir(const std::string& config_path, const SweepOptions& opt) {
   const PreparedSweep p = prepareSweep(config_path, opt);
   initSweepDir(p, opt.out_dir);
-  return p.runs.size();
+  return p.total;
 }
 
 namespace {
@@ -213,15 +323,17 @@ std::string configHash(const Config& cfg) { return fnv1a64Hex(configToJson(cfg))
 
 // The runs of this shard still to do: with --resume, the finished ones whose resolved
 // config hash matches are skipped; a finished run whose config changed is done again.
+// (a finished run's config is resolved again for its hash; the others' are not)
 std::vector<size_t> runsToDo(const PreparedSweep& p, const SweepOptions& opt, const fs::path& out, SweepReport& rep) {
   std::vector<size_t> todo;
-  for (size_t i = 0; i < p.runs.size(); ++i) {
-    if (opt.shard && !opt.shard->contains(p.runs[i])) continue;
+  for (size_t i = 0; i < p.total; ++i) {
+    const SweepRun r = sweepRunAt(p.spec, i);
+    if (opt.shard && !opt.shard->contains(r)) continue;
     ++rep.selected;
     if (opt.resume) {
-      const ordered_json meta = readMeta(out / "runs" / p.runs[i].id);
+      const ordered_json meta = readMeta(out / "runs" / r.id);
       const bool same = !meta.is_null() && meta.contains("sweep") && meta["sweep"].is_object() &&
-                        meta["sweep"].value("config_hash", "") == configHash(p.configs[i]);
+                        meta["sweep"].value("config_hash", "") == configHash(resolveRun(p, r));
       if (same) {
         ++rep.skipped;
         continue;
@@ -369,15 +481,36 @@ RunEnd runGuarded(const SweepRun& r, const Config& cfg, const fs::path& out, con
   return RunEnd::Abandoned;
 }
 
-// summary.csv from the finished runs; the report says why the sweep stopped, if it did.
-void finishSweep(const PreparedSweep& prepared, const std::vector<SweepRun>& runs, const fs::path& out, SweepReport& rep) {
-  std::map<int, ordered_json> metas;
-  for (const auto& r : runs) {
-    ordered_json m = readMeta(out / "runs" / r.id);
-    if (!m.is_null()) metas[r.index] = m;
-  }
+// Run `index`'s config, resolved under `mu` (one config is parsed at a time; the
+// runs themselves go on in parallel). It was validated before the first run: a failure
+// here (out of memory, a file the config names changed) stops the sweep.
+std::optional<Config> resolveForRun(const PreparedSweep& p, const SweepRun& r, std::mutex& mu, SweepStop& stop) noexcept {
   try {
-    writeSummary(prepared.sweep, metas, out);
+    std::lock_guard<std::mutex> lock(mu);
+    return resolveRun(p, r);
+  } catch (const std::bad_alloc&) {
+    stop.set(0, "out of memory (std::bad_alloc)");
+  } catch (const std::exception& e) {
+    stop.set(0, e.what());
+  } catch (...) {
+    stop.set(0, "unknown exception in sweep run " + std::to_string(r.index));
+  }
+  return std::nullopt;
+}
+
+// summary.csv from the finished runs; the report says why the sweep stopped, if it did.
+void finishSweep(const PreparedSweep& p, const fs::path& out, SweepReport& rep) {
+  try {
+    std::vector<std::string> paths;
+    for (const auto& sp : p.spec.parameters) paths.push_back(sp.path);
+    size_t rows = 0;
+    writeSummary(summaryText(paths, p.total,
+                             [&](size_t k) {
+                               const SweepRun r = sweepRunAt(p.spec, k);
+                               return std::make_pair(r.index, readMeta(out / "runs" / r.id));
+                             },
+                             rows),
+                 out);
   } catch (const OutputError& e) {
     // the first fault is the one to report; summary.csv is rebuilt by --resume or merge
     if (rep.stop_reason.empty()) rep.stop_reason = e.what();
@@ -389,11 +522,10 @@ void finishSweep(const PreparedSweep& prepared, const std::vector<SweepRun>& run
 
 SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
   const PreparedSweep prepared = prepareSweep(config_path, opt);
-  const std::vector<SweepRun>& runs = prepared.runs;
   initSweepDir(prepared, opt.out_dir);
   const fs::path out(opt.out_dir);
   SweepReport rep;
-  rep.total = runs.size();
+  rep.total = prepared.total;
   const std::vector<size_t> todo = runsToDo(prepared, opt, out, rep);
   const std::string my_tag = hostPidTag();
   removeDeadTempDirs(out, my_tag);
@@ -404,6 +536,7 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
   const long exit_after = exitAfterRuns();
   Progress progress(todo.size());
   SweepStop stop;
+  std::mutex resolve_mu;
   // no exception leaves a worker (runGuarded is noexcept); a stop lets the current runs end
   auto worker = [&]() noexcept {
     for (size_t k; !stop.requested && (k = next++) < todo.size();) {
@@ -411,7 +544,10 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
         stop.set(sig, "interrupted by " + signalName(sig));
         break;
       }
-      const RunEnd end = runGuarded(runs[todo[k]], prepared.configs[todo[k]], out, ".tmp." + my_tag, stop);
+      const SweepRun r = sweepRunAt(prepared.spec, todo[k]);
+      const std::optional<Config> cfg = resolveForRun(prepared, r, resolve_mu, stop);
+      if (!cfg) break;
+      const RunEnd end = runGuarded(r, *cfg, out, ".tmp." + my_tag, stop);
       if (end == RunEnd::Abandoned) break;
       if (end != RunEnd::Ok) ++failed;
       if (end == RunEnd::Error) ++errors;
@@ -429,14 +565,13 @@ SweepReport runSweep(const std::string& config_path, const SweepOptions& opt) {
   rep.not_done = todo.size() - done;
   rep.stop_signal = stop.signal;
   rep.stop_reason = stop.reason;
-  finishSweep(prepared, runs, out, rep);
+  finishSweep(prepared, out, rep);
   return rep;
 }
 
 size_t mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_dir) {
   if (dirs.empty()) throw std::runtime_error("merge: no sweep directories given");
   ordered_json sweep;
-  std::map<int, ordered_json> metas;
   for (const auto& d : dirs) {
     const fs::path sf = fs::path(d) / "sweep.json";
     std::error_code ec;
@@ -445,16 +580,28 @@ size_t mergeSweeps(const std::vector<std::string>& dirs, const std::string& out_
     if (sweep.is_null()) sweep = s;
     else if (s["runs"] != sweep["runs"])
       throw std::runtime_error(d + ": holds a different sweep than " + dirs.front());
-    for (const auto& r : s["runs"]) {
-      ordered_json m = readMeta(fs::path(d) / "runs" / r["id"].get<std::string>());
-      if (!m.is_null()) metas[r["index"].get<int>()] = m;
-    }
   }
+  std::vector<std::string> paths;
+  for (const auto& p : sweep["parameters"]) paths.push_back(p.get<std::string>());
+  // in sweep order; a run finished in several dirs: the last dir's
+  std::vector<std::pair<int, std::string>> runs;
+  for (const auto& r : sweep["runs"]) runs.emplace_back(r["index"].get<int>(), r["id"].get<std::string>());
+  std::sort(runs.begin(), runs.end());
+  runs.erase(std::unique(runs.begin(), runs.end(), [](const auto& a, const auto& b) { return a.first == b.first; }), runs.end());
+  const auto meta = [&](size_t k) {
+    for (auto d = dirs.rbegin(); d != dirs.rend(); ++d) {
+      ordered_json m = readMeta(fs::path(*d) / "runs" / runs[k].second);
+      if (!m.is_null()) return std::make_pair(runs[k].first, std::move(m));
+    }
+    return std::make_pair(runs[k].first, ordered_json());
+  };
+  size_t found = 0;
+  const std::string summary = summaryText(paths, runs.size(), meta, found);
   fs::create_directories(out_dir);
   if (!fs::exists(fs::path(out_dir) / "sweep.json"))
     writeFileAtomic((fs::path(out_dir) / "sweep.json").string(), sweep.dump(2) + "\n");
-  writeSummary(sweep, metas, out_dir);
-  return sweep["runs"].size() - metas.size();
+  writeSummary(summary, out_dir);
+  return sweep["runs"].size() - found;
 }
 
 }  // namespace handsim

@@ -39,7 +39,10 @@ struct SweepReport {
 };
 
 /// Runs (this shard of) the sweep in `config_path`. Every run's config is
-/// validated before anything is written (throws ConfigError). Failed runs (also
+/// validated before anything is written (throws ConfigError), and none is kept: a
+/// run's config is resolved again when it starts, so the memory is that of the runs
+/// in progress plus the text of sweep.json and summary.csv, whatever the number of
+/// runs (bench/sweep_memory.sh). Failed runs (also
 /// runs that raise an exception) do not stop the others; they are listed in
 /// summary.csv with their reason. A stop signal or a fault of the output folder
 /// (full disk) stops the sweep after abandoning the current runs (their temp dirs

@@ -1,5 +1,6 @@
 // `handsim sweep` / `merge`: determinism across --jobs, kill + --resume, shards
-// merged equal the unsharded summary, failed runs listed, huge sweeps refused.
+// merged equal the unsharded summary, failed runs listed, huge sweeps refused, a bad
+// last run refused before the first runs, sweep.json as the whole-tree dump.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -158,4 +159,69 @@ TEST(ExperimentsSweep, BadSweepInputIsRefusedBeforeWriting) {
   const test::CliResult shard = test::runCli("sweep " + sweepConfig(dir) + " --out " + dir + "/o --shard 3/3");
   EXPECT_EQ(shard.status, 1);
   EXPECT_NE(shard.out.find("3/3"), std::string::npos) << shard.out;
+}
+
+// Every run is validated before the first starts, though no run's config is kept: a bad
+// last run is refused (naming it) before anything is written.
+TEST(ExperimentsSweep, BadLastRunIsRefusedBeforeTheFirstRuns) {
+  const std::string dir = test::freshDir("last");
+  std::string text = test::slurp(sweepConfig(dir));
+  text = text.substr(0, text.find("sweep:")) +
+         "sweep:\n  parameters:\n    - path: integrator.accuracy\n      values: [1.0e-5, 1.0e-6, -1]\n";
+  const std::string cfg = test::writeText(dir + "/last.yaml", text);
+  SweepOptions o;
+  o.out_dir = dir + "/out";
+  try {
+    runSweep(cfg, o);
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("(in sweep run 2)"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("integrator.accuracy"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(fs::exists(o.out_dir));
+}
+
+// sweep.json, written one run at a time, is byte for byte ordered_json::dump(2) of the
+// whole sweep; a sweep.json listing the same runs from another config path (a shard
+// on another node's mount) is accepted, one listing other runs is not.
+TEST(ExperimentsSweep, SweepJsonIsTheWholeDumpAndIsComparedByItsRuns) {
+  const std::string dir = test::freshDir("json");
+  const std::string cfg = sweepConfig(dir);
+  SweepOptions o;
+  o.out_dir = dir + "/out";
+  o.shard = Shard{0, 6};  // one run is enough: sweep.json lists all six
+  runSweep(cfg, o);
+  nlohmann::ordered_json expected;
+  expected["config"] = fs::weakly_canonical(cfg).string();
+  expected["mode"] = "product";
+  expected["parameters"] = {"objects.0.stiffness_N_per_m", "hand.gravity_m_per_s2.2"};
+  expected["total_runs"] = 6;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  const std::vector<std::string> stiffness = {"1000", "10000", "100000"}, gravity = {"-9.80665", "-1.0e300"};
+  for (int k = 0; k < 6; ++k) {
+    const std::vector<std::pair<std::string, std::string>> params = {
+        {"objects.0.stiffness_N_per_m", stiffness[k / 2]}, {"hand.gravity_m_per_s2.2", gravity[k % 2]}};
+    nlohmann::ordered_json run;
+    run["index"] = k;
+    run["id"] = runId(params);
+    run["values"] = {params[0].second, params[1].second};
+    runs.push_back(run);
+  }
+  expected["runs"] = runs;
+  const std::string written = test::slurp(o.out_dir + "/sweep.json");
+  EXPECT_EQ(written, expected.dump(2) + "\n");
+  // the same runs under another config path: accepted (shard 1 runs into the same folder)
+  std::string moved = written;
+  moved.replace(moved.find(expected["config"].get<std::string>()), expected["config"].get<std::string>().size(), "/elsewhere/sweep.yaml");
+  test::writeText(o.out_dir + "/sweep.json", moved);
+  o.shard = Shard{1, 6};
+  EXPECT_EQ(runSweep(cfg, o).ran, 1u);
+  // a run missing, or one value changed: another sweep
+  for (const std::string& edit : {std::string("drop"), std::string("value")}) {
+    nlohmann::ordered_json other = expected;
+    if (edit == "drop") other["runs"].erase(other["runs"].size() - 1);
+    else other["runs"][3]["values"][0] = "10001";
+    test::writeText(o.out_dir + "/sweep.json", other.dump(2) + "\n");
+    EXPECT_THROW(runSweep(cfg, o), ConfigError) << edit;
+  }
 }

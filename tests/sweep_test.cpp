@@ -1,4 +1,5 @@
-// Sweep expansion: product/zip order, stable ids, shards that partition the sweep.
+// Sweep expansion: product/zip order, stable ids, run k without expanding, shards
+// that partition the sweep.
 #include "experiments/sweep.h"
 
 #include <gtest/gtest.h>
@@ -85,6 +86,29 @@ TEST(Sweep, SizeLimitRefusesBeforeExpanding) {
   SweepConfig s = twoByThree();
   EXPECT_EQ(sweepSize(s), 6u);
   EXPECT_THROW(expandSweep(s, 5), ConfigError);
+}
+
+// A sweep keeps no list of its runs: run k is made from the spec when its turn comes,
+// and it is expandSweep's k-th run (index, parameters, id), for product and zip sweeps
+// and for ranges.
+TEST(Sweep, RunAtIsTheExpandedRun) {
+  SweepConfig range = twoByThree();
+  range.parameters[0].values.clear();
+  range.parameters[0].is_range = true;
+  range.parameters[0].from = 1;
+  range.parameters[0].to = 1000;
+  range.parameters[0].log = true;
+  range.parameters[0].num = 7;
+  for (const SweepConfig& s : {twoByThree(), twoByThree("zip"), range}) {
+    const auto runs = expandSweep(s);
+    ASSERT_EQ(runs.size(), sweepSize(s));
+    for (size_t k = 0; k < runs.size(); ++k) {
+      const SweepRun r = sweepRunAt(s, k);
+      EXPECT_EQ(r.index, runs[k].index);
+      EXPECT_EQ(r.params, runs[k].params);
+      EXPECT_EQ(r.id, runs[k].id);
+    }
+  }
 }
 
 TEST(Sweep, ApplyRunSetsPathsAndDropsSweepSection) {
