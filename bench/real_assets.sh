@@ -4,7 +4,9 @@
 # (contact_model.broad_phase: false) against the broad phase, the same files byte for byte;
 # the scaling in the object's part count (1, 8, 30, 102 parts) and the sphere spacing
 # (12, 6, 3 mm) over the first 0.3 s; the MuJoCo 2.2.2 twin with the same spheres
-# (bench/mujoco_grasp_peer.cpp). Writes bench/results/real_assets.csv and real_assets.md.
+# (bench/mujoco_grasp_peer.cpp); the planner on the same hand and mug (leap_plan_mug.yaml
+# without executions: process wall time, steps/s with the closings). Writes
+# bench/results/real_assets.csv and real_assets.md.
 # Usage: bench/real_assets.sh [BUILD_DIR]
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
@@ -20,7 +22,10 @@ CFG="$ROOT/experiments/configs/leap_grasp_mug.yaml"
 variant() {
   sed -e "s|\.\./\.\./model/|$ROOT/model/|" -e "s|mesh_file: .*|mesh_file: $5|" \
       -e "s|^  spacing_mm: .*|  spacing_mm: $2|" -e "s|^duration_s: .*|duration_s: $3|" "$CFG" > "$TMP/$1.yaml"
-  printf 'contact_model:\n  broad_phase: %s\n' "$4" >> "$TMP/$1.yaml"
+  # the shipped config's contact_model section: broad_phase in, hand-hand contact out (the
+  # brute force of its 116,580 sphere-link pairs would take hours; full_hand_hand has it)
+  sed -i -e "s|^contact_model:.*|contact_model:\n  broad_phase: $4|" -e '/^  hand_hand:/,+1d' "$TMP/$1.yaml"
+  grep -q "^  broad_phase: $4" "$TMP/$1.yaml" || printf 'contact_model:\n  broad_phase: %s\n' "$4" >> "$TMP/$1.yaml"
 }
 # one run: NAME -> a CSV row (wall s, CVODE work, contacts, epsilon)
 run() {
@@ -44,6 +49,8 @@ echo "name,wall_s,steps,rhs,jacobians,contacts,epsilon" > "$OUT/real_assets.csv"
 echo "== LEAP + mug, 1 s, brute force and broad phase"
 variant full_brute 6 1.0 false "$MUG"; run full_brute >> "$OUT/real_assets.csv"
 variant full_fast 6 1.0 true "$MUG"; run full_fast >> "$OUT/real_assets.csv"
+sed -e "s|\.\./\.\./model/|$ROOT/model/|" -e "s|\.\./data/|$ROOT/experiments/data/|" "$CFG" > "$TMP/full_hand_hand.yaml"
+run full_hand_hand >> "$OUT/real_assets.csv"   # as shipped: broad phase and hand-hand contact
 for f in trajectory.csv grasp.csv contacts.csv quality.json; do
   cmp -s "$TMP/out_full_brute/$f" "$TMP/out_full_fast/$f" && echo "identical: $f" || echo "DIFFERENT: $f"
 done | tee "$TMP/identical.txt"
@@ -55,6 +62,14 @@ done
 for sp in 12 3; do
   for bp in false true; do variant "spacing${sp}_$bp" "$sp" 0.3 "$bp" "$MUG"; run "spacing${sp}_$bp" >> "$OUT/real_assets.csv"; done
 done
+echo "== planner: LEAP + mug, 4 restarts x 5000 steps and the 20 closings, no executions"
+sed -e "s|\.\./\.\./model/|$ROOT/model/|" -e "s|\.\./data/|$ROOT/experiments/data/|" \
+    -e "s|^    grasps: .*|    grasps: 0|" -e "s|^    config: |    config: $ROOT/experiments/configs/|" \
+    "$ROOT/experiments/configs/leap_plan_mug.yaml" > "$TMP/plan.yaml"
+t0=$(date +%s.%N)
+"$BUILD/handsim" run "$TMP/plan.yaml" --out "$TMP/out_plan" > /dev/null
+t1=$(date +%s.%N)
+$PY -c "import sys; w=float(sys.argv[2])-float(sys.argv[1]); print('plan_leap_4x5000,%.3f,20000 steps,%.0f steps/s (with closings),,' % (w, 20000 / w))" "$t0" "$t1" >> "$OUT/real_assets.csv"
 if [ -x "$BUILD/bench/handsim_mujoco_grasp_peer" ]; then
   echo "== MuJoCo twin (the same 8530 spheres, mesh geoms for the 30 parts)"
   variant mj_short 6 0.05 true "$MUG"
