@@ -1,13 +1,14 @@
 // Experiment configuration: one YAML schema for every kind of experiment
-// (`kind: trajectory | grasp | teleop | tendon`). The shared sections (hand,
+// (`kind: trajectory | grasp | teleop | tendon | plan | pipeline | arm`; the registry
+// is experiments/kinds.cpp). The shared sections (hand,
 // initial, controller, objects, contacts, contact_points, contact_model,
 // integrator, duration_s, sample_interval_s, output, sweep) are parsed here,
 // once, with the same keys and defaults for every kind; a kind's own section
-// (`grasp:`, `teleop:`, `tendon:`) is parsed by the kind
+// (`grasp:`, `teleop:`, `tendon:`, `plan:`, `pipeline:`, `arm:`) is parsed by the kind
 // (experiments/experiment.h). A section a kind does not use is an error naming
 // the kind. Degrees and millimetres in the file, SI here. Every error names the
 // file, the line and the key; unknown keys suggest the nearest valid one.
-// Schema reference: README "Config schema" and
+// Schema reference: docs/config-reference.md and
 // experiments/configs/example_commented.yaml.
 #pragma once
 #include <yaml-cpp/yaml.h>
@@ -171,7 +172,8 @@ struct SweepParameter {
   double from = 0, to = 0;
   size_t num = 0;
   size_t size() const { return is_range ? num : values.size(); }
-  /// Value i as text: the list entry, or the range point (shortest round-trip decimal).
+  /// Value i as text: the list entry, or the range point (17 significant digits: it
+  /// round-trips, though not always in the shortest form).
   std::string value(size_t i) const;
 };
 
