@@ -9,6 +9,7 @@
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(dirname "$HERE")"
+. "$HERE/planar_sweep.sh"
 CLI="${1:-$ROOT/build/handsim}"
 RUNS="${2:-2000}"
 TMP="$(mktemp -d)"
@@ -16,25 +17,7 @@ trap 'rm -rf "$TMP"' EXIT
 mkdir -p "$HERE/results"
 
 # a 20 ms planar-finger run, one per controller gain
-cat > "$TMP/soak.yaml" <<YAML
-hand:
-  urdf: $ROOT/model/hands/planar_finger.urdf
-initial:
-  q_deg: {j1: 45, j2: 60}
-controller:
-  kind: joint_ct
-  omega_n_rad_per_s: 20
-  time_constant_s: 0.02
-  targets_deg: {j1: 15, j2: 30}
-integrator: {name: rk-merson, accuracy: 1.0e-6}
-duration_s: 0.02
-sample_interval_s: 0.001
-output: {plots: false}
-sweep:
-  parameters:
-    - path: controller.omega_n_rad_per_s
-      range: {from: 10, to: 60, num: $RUNS}
-YAML
+planar_sweep_yaml "$ROOT" "$RUNS" 0.02 > "$TMP/soak.yaml"
 
 finished() { ls -f "$TMP/out/runs" 2> /dev/null | grep -cv '^\.\|\.tmp\.' || true; }
 

@@ -12,6 +12,7 @@
 set -euo pipefail
 HERE="$(cd "$(dirname "$0")" && pwd)"
 ROOT="$(dirname "$HERE")"
+. "$HERE/planar_sweep.sh"
 CLI="${1:-$ROOT/build/handsim}"
 shift || true
 COUNTS=("$@")
@@ -28,25 +29,7 @@ CSV="$HERE/results/sweep_memory.csv"
 first_rss="" first_runs=""
 for RUNS in "${COUNTS[@]}"; do
   # the soak's run (bench/soak.sh): a short planar-finger run, one per controller gain
-  cat > "$TMP/sweep.yaml" <<YAML
-hand:
-  urdf: $ROOT/model/hands/planar_finger.urdf
-initial:
-  q_deg: {j1: 45, j2: 60}
-controller:
-  kind: joint_ct
-  omega_n_rad_per_s: 20
-  time_constant_s: 0.02
-  targets_deg: {j1: 15, j2: 30}
-integrator: {name: rk-merson, accuracy: 1.0e-6}
-duration_s: $DURATION_S
-sample_interval_s: 0.001
-output: {plots: false}
-sweep:
-  parameters:
-    - path: controller.omega_n_rad_per_s
-      range: {from: 10, to: 60, num: $RUNS}
-YAML
+  planar_sweep_yaml "$ROOT" "$RUNS" $DURATION_S > "$TMP/sweep.yaml"
   rm -rf "$TMP/out"
   /usr/bin/time -f "%M %e" -o "$TMP/time" "$CLI" sweep "$TMP/sweep.yaml" --out "$TMP/out" --jobs 2 --yes > "$TMP/log" 2>&1 ||
     { cat "$TMP/log" >&2; exit 1; }

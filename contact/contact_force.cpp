@@ -253,6 +253,23 @@ PairForce handHandForce(const ContactModel::Data& d, const SimTK::State& state, 
   return pairForce(d, state, d.points[point], solid.placed, solid.bound, kAuto, floors, true);
 }
 
+// The report of one pair from its force.
+ContactReport reportOf(const PairForce& f, const std::string& point, const std::string& object, bool active) {
+  ContactReport r;
+  r.point = point;
+  r.object = object;
+  r.active = active;
+  r.penetration_m = -f.geom.signed_distance_m;
+  r.penetration_rate_m_per_s = f.delta_dot;
+  r.normal_force_N = f.Fn;
+  r.tangential_force_W = f.F_t_W;
+  // F_hand = Fn n + F_t
+  r.F_Hand_W = f.Fn * SimTK::Vec3(f.geom.n_W) + f.F_t_W;
+  r.p_WContact = f.geom.p_WContact;
+  r.n_W = SimTK::Vec3(f.geom.n_W);
+  return r;
+}
+
 // Every pair's force as body forces: F_hand = Fn n + F_t on the hand at the
 // contact point P and, with the objects, -F_hand on a free object at P.
 // Returns the dissipated power and Σ min(Fn, 0).
@@ -512,18 +529,7 @@ std::vector<ContactReport> ContactModel::report(const SimTK::State& state) const
       const PlacedObject& obj = data_->objects[k];
       const int m = mode[pair++];
       const PairForce f = pairForce(*data_, state, pt, obj, data_->bounds[k], m);
-      ContactReport r;
-      r.point = pt.spec.name;
-      r.object = obj.spec.name;
-      r.penetration_m = -f.geom.signed_distance_m;
-      r.active = inContact(m, r.penetration_m);
-      r.penetration_rate_m_per_s = f.delta_dot;
-      r.normal_force_N = f.Fn;
-      r.tangential_force_W = f.F_t_W;
-      r.F_Hand_W = f.Fn * SimTK::Vec3(f.geom.n_W) + f.F_t_W;
-      r.p_WContact = f.geom.p_WContact;
-      r.n_W = SimTK::Vec3(f.geom.n_W);
-      out.push_back(r);
+      out.push_back(reportOf(f, pt.spec.name, obj.spec.name, inContact(m, -f.geom.signed_distance_m)));
     }
   }
   return out;
@@ -534,18 +540,7 @@ std::vector<ContactReport> ContactModel::handHandReport(const SimTK::State& stat
   forEachNearHandHandPair(*data_, state, [&](size_t i, const HandSolid& solid, const double* floors) {
     const PairForce f = handHandForce(*data_, state, i, solid, floors);
     if (!(f.geom.signed_distance_m < 0)) return;
-    ContactReport r;
-    r.point = data_->points[i].spec.name;
-    r.object = solid.placed.spec.name;
-    r.active = true;
-    r.penetration_m = -f.geom.signed_distance_m;
-    r.penetration_rate_m_per_s = f.delta_dot;
-    r.normal_force_N = f.Fn;
-    r.tangential_force_W = f.F_t_W;
-    r.F_Hand_W = f.Fn * SimTK::Vec3(f.geom.n_W) + f.F_t_W;
-    r.p_WContact = f.geom.p_WContact;
-    r.n_W = SimTK::Vec3(f.geom.n_W);
-    out.push_back(r);
+    out.push_back(reportOf(f, data_->points[i].spec.name, solid.placed.spec.name, true));
   });
   return out;
 }

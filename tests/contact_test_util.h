@@ -25,6 +25,27 @@ inline const HandDescription& barrettHand() {
   return desc;
 }
 
+// A two-jaw gripper: jaw A above the base moving -y, jaw B below moving +y, each a
+// 40 x 10 x 20 mm box on a prismatic joint; the faces are 30 mm apart at q = 0 (gap
+// 0.03 - qA - qB). Jaw A - base - jaw B: the jaws are two mobilizers apart.
+inline const char* kTwoJawsUrdf = R"(<robot name="two_jaws">
+  <link name="base"><inertial><mass value="0.2"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><box size="0.01 0.01 0.01"/></geometry></collision></link>
+  <link name="jaw_a"><inertial><mass value="0.05"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><box size="0.04 0.01 0.02"/></geometry></collision></link>
+  <link name="jaw_b"><inertial><mass value="0.05"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
+    <collision><geometry><box size="0.04 0.01 0.02"/></geometry></collision></link>
+  <joint name="ja" type="prismatic"><parent link="base"/><child link="jaw_a"/>
+    <origin xyz="0 0.02 0"/><axis xyz="0 -1 0"/><limit lower="-0.05" upper="0.05" effort="100" velocity="1"/></joint>
+  <joint name="jb" type="prismatic"><parent link="base"/><child link="jaw_b"/>
+    <origin xyz="0 -0.02 0"/><axis xyz="0 1 0"/><limit lower="-0.05" upper="0.05" effort="100" velocity="1"/></joint>
+</robot>)";
+
+inline const HandDescription& twoJawGripper() {
+  static const HandDescription desc = parseUrdfString(kTwoJawsUrdf, "two_jaws.urdf");
+  return desc;
+}
+
 inline ModelOptions planarOptions(bool gravity) {
   ModelOptions o;
   if (!gravity) o.gravity_W = SimTK::Vec3(0);

@@ -14,7 +14,7 @@
 
 #include "contact/grasp_validation.h"
 #include "contact/link_contact_points.h"
-#include "model/urdf_loader.h"
+#include "tests/contact_test_util.h"
 
 namespace handsim {
 namespace {
@@ -23,25 +23,12 @@ constexpr double kFreeFallRelTol = 1e-6;    // free body: CVODE at accuracy 1e-8
 constexpr double kPenetrationRelTol = 1e-6; // the release state is the squeeze's statics
 constexpr double kGap_m = 0.03;             // jaw faces apart at q = 0
 
-// Jaw A above the base moving -y, jaw B below moving +y (as tests/hand_hand_contact_test.cpp).
-const char* kGripperUrdf = R"(<robot name="two_jaws">
-  <link name="base"><inertial><mass value="0.2"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial></link>
-  <link name="jaw_a"><inertial><mass value="0.05"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><geometry><box size="0.04 0.01 0.02"/></geometry></collision></link>
-  <link name="jaw_b"><inertial><mass value="0.05"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><geometry><box size="0.04 0.01 0.02"/></geometry></collision></link>
-  <joint name="ja" type="prismatic"><parent link="base"/><child link="jaw_a"/>
-    <origin xyz="0 0.02 0"/><axis xyz="0 -1 0"/><limit lower="-0.05" upper="0.05" effort="100" velocity="1"/></joint>
-  <joint name="jb" type="prismatic"><parent link="base"/><child link="jaw_b"/>
-    <origin xyz="0 -0.02 0"/><axis xyz="0 1 0"/><limit lower="-0.05" upper="0.05" effort="100" velocity="1"/></joint>
-</robot>)";
-
 struct Scene {
   double mass_kg = 0.1, mu = 0.5, squeeze_N = 2, stiffness_N_per_m = 2e4, hold_s = 0.3, accuracy = 1e-6;
 };
 
 HoldTestResult hold(const Scene& sc) {
-  static const HandDescription desc = parseUrdfString(kGripperUrdf, "two_jaws.urdf");
+  const HandDescription& desc = testing::twoJawGripper();
   std::vector<ContactPointSpec> points;
   for (const auto& [link, face] : {std::pair{"jaw_a", "-y"}, std::pair{"jaw_b", "+y"}}) {
     LinkContactSampling s;

@@ -17,7 +17,6 @@
 #include "contact/contact_force.h"
 #include "sim/integrators.h"
 #include "contact/link_contact_points.h"
-#include "model/urdf_loader.h"
 #include "tests/contact_test_util.h"
 
 namespace handsim {
@@ -31,25 +30,6 @@ constexpr double kEnergyRelTol = 1e-6;       // E + W_diss = E0, relative to E0
 constexpr double kTightAccuracy = 1e-11;     // integrator accuracy for the energy test
 constexpr double kGap_m = 0.03;              // jaw faces apart at q = 0 (0.015 each side)
 
-// Jaw A above the base moving -y, jaw B below moving +y: face gap kGap - qA - qB.
-const char* kGripperUrdf = R"(<robot name="two_jaws">
-  <link name="base"><inertial><mass value="0.2"/><inertia ixx="1e-4" iyy="1e-4" izz="1e-4" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><geometry><box size="0.01 0.01 0.01"/></geometry></collision></link>
-  <link name="jaw_a"><inertial><mass value="0.05"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><geometry><box size="0.04 0.01 0.02"/></geometry></collision></link>
-  <link name="jaw_b"><inertial><mass value="0.05"/><inertia ixx="1e-5" iyy="1e-5" izz="1e-5" ixy="0" ixz="0" iyz="0"/></inertial>
-    <collision><geometry><box size="0.04 0.01 0.02"/></geometry></collision></link>
-  <joint name="ja" type="prismatic"><parent link="base"/><child link="jaw_a"/>
-    <origin xyz="0 0.02 0"/><axis xyz="0 -1 0"/><limit lower="-0.05" upper="0.05" effort="100" velocity="1"/></joint>
-  <joint name="jb" type="prismatic"><parent link="base"/><child link="jaw_b"/>
-    <origin xyz="0 -0.02 0"/><axis xyz="0 1 0"/><limit lower="-0.05" upper="0.05" effort="100" velocity="1"/></joint>
-</robot>)";
-
-const HandDescription& gripper() {
-  static const HandDescription desc = parseUrdfString(kGripperUrdf, "two_jaws.urdf");
-  return desc;
-}
-
 // The facing faces' spheres: jaw A's -y face, jaw B's +y face.
 std::vector<ContactPointSpec> jawPoints() {
   std::vector<ContactPointSpec> out;
@@ -58,7 +38,7 @@ std::vector<ContactPointSpec> jawPoints() {
     s.spacing_m = 0.005;
     s.box_sphere_radius_m = 0.001;
     s.box_faces = {face};
-    for (const ContactPointSpec& p : linkContactPoints(gripper(), link, s)) out.push_back(p);
+    for (const ContactPointSpec& p : linkContactPoints(testing::twoJawGripper(), link, s)) out.push_back(p);
   }
   return out;
 }
@@ -88,7 +68,7 @@ void setJaws(const HandModel& model, SimTK::State& s, double qa, double qb, doub
 
 // Constant force F_N on each joint, viscous joint dampers: the closed jaws at rest after t_s.
 double closedSum(bool hand_hand, double F_N, double Ke, int* pairs = nullptr) {
-  HandModel model(gripper(), noGravity());
+  HandModel model(testing::twoJawGripper(), noGravity());
   ContactModel contact(model, {}, jawPoints(), handHandOptions(hand_hand, Ke, 5.0));
   for (const char* j : {"ja", "jb"}) {
     addJointTorque(model, j, F_N);
@@ -123,7 +103,7 @@ TEST(HandHandContact, ClosingJawsStopAtTheirSurfaces) {
 }
 
 TEST(HandHandContact, ThrownJawReboundsConservingEnergy) {
-  HandModel model(gripper(), noGravity());
+  HandModel model(testing::twoJawGripper(), noGravity());
   ContactModel contact(model, {}, jawPoints(), handHandOptions(true, 1e4, 0));
   model.finalize();
   SimTK::State s = model.makeState();
@@ -149,7 +129,7 @@ TEST(HandHandContact, ThrownJawReboundsConservingEnergy) {
 }
 
 TEST(HandHandContact, BroadPhaseEqualsBruteForceBitForBit) {
-  HandModel brute_model(gripper(), noGravity()), broad_model(gripper(), noGravity());
+  HandModel brute_model(testing::twoJawGripper(), noGravity()), broad_model(testing::twoJawGripper(), noGravity());
   ContactModel brute(brute_model, {}, jawPoints(), handHandOptions(true, 1e4, 3, false));
   ContactModel broad(broad_model, {}, jawPoints(), handHandOptions(true, 1e4, 3, true));
   brute_model.finalize();
@@ -178,27 +158,27 @@ TEST(HandHandContact, NeighboursAndExcludedPairsAreNotTested) {
   std::vector<ContactPointSpec> points = jawPoints();
   LinkContactSampling s;
   s.box_faces = {"all"};
-  for (const ContactPointSpec& p : linkContactPoints(gripper(), "base", s)) points.push_back(p);
+  for (const ContactPointSpec& p : linkContactPoints(testing::twoJawGripper(), "base", s)) points.push_back(p);
   {
-    HandModel model(gripper(), noGravity());
+    HandModel model(testing::twoJawGripper(), noGravity());
     ContactModel c(model, {}, points, handHandOptions(true, 1e4, 0));
     EXPECT_EQ(c.numHandHandPairs(), 64);
   }
   {
-    HandModel model(gripper(), noGravity());
+    HandModel model(testing::twoJawGripper(), noGravity());
     ContactOptions o = handHandOptions(true, 1e4, 0);
     o.hand_hand.min_joints_apart = 1;  // now base-jaw pairs count: 6 base spheres x 2 jaws, 64 jaw spheres vs base
     ContactModel c(model, {}, points, o);
     EXPECT_EQ(c.numHandHandPairs(), 64 + 2 * 6 + 64);
   }
   {
-    HandModel model(gripper(), noGravity());
+    HandModel model(testing::twoJawGripper(), noGravity());
     ContactOptions o = handHandOptions(true, 1e4, 0);
     o.hand_hand.excluded = {{"jaw_b", "jaw_a"}};
     ContactModel c(model, {}, points, o);
     EXPECT_EQ(c.numHandHandPairs(), 0);
   }
-  HandModel model(gripper(), noGravity());
+  HandModel model(testing::twoJawGripper(), noGravity());
   ContactOptions o = handHandOptions(true, 1e4, 0);
   o.hand_hand.excluded = {{"jaw_a", "thumb"}};
   try {
@@ -210,7 +190,7 @@ TEST(HandHandContact, NeighboursAndExcludedPairsAreNotTested) {
 }
 
 TEST(HandHandContact, StartingInsideEachOtherIsAnErrorNamingBothLinks) {
-  HandModel model(gripper(), noGravity());
+  HandModel model(testing::twoJawGripper(), noGravity());
   ContactModel contact(model, {}, jawPoints(), handHandOptions(true, 1e4, 0));
   model.finalize();
   SimTK::State s = model.makeState();
