@@ -127,3 +127,22 @@ install(TARGETS handsim_cvode LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY plots/ DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/plots FILES_MATCHING PATTERN "*.py" PATTERN "figures" EXCLUDE)
 install(FILES contact/materials.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/contact)
 install(FILES experiments/view_template.html DESTINATION ${CMAKE_INSTALL_DATADIR}/handsim/experiments)
+
+# Python module `handsim` (python/, docs/python.md): built when pybind11 is found (Debian's
+# pybind11-dev), with Debian's python3 unless Python_EXECUTABLE says otherwise. The package
+# lands in BUILD/python/handsim (PYTHONPATH=BUILD/python) and installs into
+# PREFIX/${HANDSIM_PYTHON_INSTALL_DIR}. The module is a shared object, so the static layers
+# are compiled position-independent when it is built.
+option(HANDSIM_BUILD_PYTHON "Build the Python module (needs pybind11)" ON)
+if(HANDSIM_BUILD_PYTHON)
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python for the handsim module")
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    add_subdirectory(python)
+  else()
+    message(STATUS "handsim: pybind11 not found, the Python module is not built (apt-get install pybind11-dev)")
+  endif()
+endif()

@@ -29,3 +29,17 @@ set_tests_properties(signal_resume PROPERTIES TIMEOUT 120)
 # handsim view's page in headless Chromium (tests/view_browser_test.sh; 77: no chromium).
 add_test(NAME view_browser COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/view_browser_test.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:handsim_cli>)
 set_tests_properties(view_browser PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+# The Python module (python/, built when pybind11 is found): pytest on tests/python with the
+# build's package on PYTHONPATH and the same build's CLI for the byte-for-byte comparisons
+# (77, skipped: the module was not built).
+if(HANDSIM_BUILD_PYTHON)
+  if(DEFINED Python_EXECUTABLE)
+    set(HANDSIM_TEST_PYTHON ${Python_EXECUTABLE})
+  else()
+    set(HANDSIM_TEST_PYTHON /usr/bin/python3)
+  endif()
+  add_test(NAME python COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${PROJECT_BINARY_DIR}/python
+           HANDSIM_CLI=$<TARGET_FILE:handsim_cli> HANDSIM_SOURCE_DIR=${PROJECT_SOURCE_DIR}
+           ${HANDSIM_TEST_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES TIMEOUT 300 SKIP_RETURN_CODE 77)
+endif()

@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Dependencies flow one way (docs/architecture.md): every folder of the library may
 # include only itself and the layers below it; plots/ is Python reading output files.
-#   model <- sim <- {contact, control} ; model <- perception ; all <- experiments
+#   model <- sim <- {contact, control} ; model <- perception ; all <- experiments ; all <- python
+#   (python/: the Python module's bindings, a top layer beside experiments)
 # Usage: bash tests/layering_check.sh [ROOT]; exit 1 and the offending lines on a violation.
 #        bash tests/layering_check.sh --self-test [ROOT]: the check catches an injected violation.
 set -u
@@ -10,7 +11,7 @@ if [ "${1:-}" = "--self-test" ]; then
   src=${2:-.}
   tmp=$(mktemp -d)
   trap 'rm -rf "$tmp"' EXIT
-  for d in model sim contact control perception experiments; do cp -r "$src/$d" "$tmp/"; done
+  for d in model sim contact control perception experiments python; do cp -r "$src/$d" "$tmp/"; done
   bash "$0" "$tmp" >/dev/null || { echo "self-test: the clean copy fails"; exit 1; }
   echo '#include "experiments/config.h"' >> "$tmp/contact/spring_damper.h"
   if bash "$0" "$tmp" | grep -q "spring_damper.h"; then echo "self-test ok: an upward include is caught"; exit 0; fi
@@ -25,8 +26,9 @@ declare -A allowed=(
   [control]="control|sim|model"
   [perception]="perception|model"
   [experiments]="experiments|contact|control|perception|sim|model"
+  [python]="python|experiments|contact|control|perception|sim|model"
 )
-layers="model sim contact control perception experiments"
+layers="model sim contact control perception experiments python"
 for dir in $layers; do
   [ -d "$root/$dir" ] || { echo "layering: no folder $dir/"; fail=1; continue; }
   # every project include ("folder/file.h") whose folder is a layer not allowed here
