@@ -7,8 +7,8 @@ import numpy.typing as npt
 
 __version__: str
 
-ArrayLike = npt.ArrayLike
-PathLike = Union[str, os.PathLike]
+_ArrayLike = npt.ArrayLike
+_PathLike = Union[str, os.PathLike]
 
 class ConfigError(ValueError):
     """Bad config input; the message names file:line: key (as `handsim run` prints it)."""
@@ -22,10 +22,10 @@ class OutputFolderError(OSError):
 class OutputError(OSError):
     """A run's files could not be written (full disk, ...)."""
 
-def read_csv(path: PathLike) -> Tuple[List[str], List[Union[np.ndarray, List[str]]]]:
+def read_csv(path: _PathLike) -> Tuple[List[str], List[Union[np.ndarray, List[str]]]]:
     """A CSV file as (header, columns): number columns as float64 arrays, others as lists of str."""
 
-def read_table(path: PathLike) -> Dict[str, np.ndarray]:
+def read_table(path: _PathLike) -> Dict[str, np.ndarray]:
     """A run's CSV file as {column: numpy array} (text columns as arrays of str)."""
 
 class Result:
@@ -61,14 +61,14 @@ class Result:
     def table(self, name: str) -> Dict[str, np.ndarray]:
         """One CSV file of the run ('contacts' or 'contacts.csv') as {column: array}."""
 
-def run(config: Union[PathLike, str, Mapping[str, Any]], out: Optional[PathLike] = None, *,
+def run(config: Union[_PathLike, str, Mapping[str, Any]], out: Optional[_PathLike] = None, *,
         overrides: Optional[Mapping[str, Any]] = None, force: bool = False, **kwargs: Any) -> Result:
     """Run a config (path, YAML string or dict) as `handsim run`; overrides by dotted path; GIL released."""
 
 class Model:
     """A URDF hand with one scratch State: fk, Jacobians, mass matrix, gravity on numpy arrays (SI, rad)."""
-    def __init__(self, urdf: PathLike, coupled: bool = True, inertia: str = "repair",
-                 gravity: ArrayLike = (0.0, 0.0, -9.80665)) -> None:
+    def __init__(self, urdf: _PathLike, coupled: bool = True, inertia: str = "repair",
+                 gravity: _ArrayLike = (0.0, 0.0, -9.80665)) -> None:
         """Load a URDF (coupled: enforce <mimic>; inertia: repair | strict; gravity in World, m/s^2)."""
     nq: int
     """Number of independent coordinates (the length of q)."""
@@ -102,22 +102,22 @@ class Model:
         """A q vector from {independent joint: value}."""
     def summary_json(self) -> str:
         """The model summary `handsim model` prints (JSON text)."""
-    def fk(self, q: ArrayLike) -> Dict[str, np.ndarray]:
+    def fk(self, q: _ArrayLike) -> Dict[str, np.ndarray]:
         """Every link's pose in World as a 4x4 homogeneous transform at q."""
-    def link_pose(self, link: str, q: ArrayLike) -> np.ndarray:
+    def link_pose(self, link: str, q: _ArrayLike) -> np.ndarray:
         """One link's pose in World (4x4) at q."""
-    def jacobian(self, link: str, point_L: ArrayLike, q: ArrayLike, angular: bool = False) -> np.ndarray:
+    def jacobian(self, link: str, point_L: _ArrayLike, q: _ArrayLike, angular: bool = False) -> np.ndarray:
         """d(velocity of point_L on link, World)/d(qdot): 3 x nq; angular=True: 6 x nq, rows [omega; v]."""
-    def mass_matrix(self, q: ArrayLike) -> np.ndarray:
+    def mass_matrix(self, q: _ArrayLike) -> np.ndarray:
         """Joint-space mass matrix S^T M S (nq x nq), symmetric positive definite."""
-    def gravity(self, q: ArrayLike) -> np.ndarray:
+    def gravity(self, q: _ArrayLike) -> np.ndarray:
         """Generalized force holding the hand against gravity (tau = M qddot + c + g), N m or N."""
-    def center_of_mass(self, q: ArrayLike) -> np.ndarray:
+    def center_of_mass(self, q: _ArrayLike) -> np.ndarray:
         """The whole hand's mass center in World (m)."""
-    def full_q(self, q: ArrayLike) -> np.ndarray:
+    def full_q(self, q: _ArrayLike) -> np.ndarray:
         """Every mobility's coordinate (followers on their couplings) in Simbody's order."""
 
-def grasp_quality(points: ArrayLike, normals: ArrayLike, mu: Union[float, ArrayLike],
-                  cog: Optional[ArrayLike] = None, rho: Optional[float] = None, cone_edges: int = 8,
+def grasp_quality(points: _ArrayLike, normals: _ArrayLike, mu: Union[float, _ArrayLike],
+                  cog: Optional[_ArrayLike] = None, rho: Optional[float] = None, cone_edges: int = 8,
                   volume: bool = True) -> Dict[str, Any]:
     """L1 grasp quality of k contacts (k x 3 points, inward unit normals): epsilon, volume, force_closure, worst_wrench."""
