@@ -10,7 +10,9 @@
 # -Wno-array-bounds (preset): GCC 12 false positives inside Simbody's Vec.h/Row.h
 # (strided diagonal/row views of a Mat33) under -fsanitize at -O2.
 # Excluded: `plots` (Python/matplotlib only, no handsim code runs under the
-# sanitizers there; the Release run covers it).
+# sanitizers there; the Release run covers it); the Python module (preset:
+# HANDSIM_BUILD_PYTHON OFF: an instrumented extension cannot load into Debian's
+# uninstrumented python3; the Release run tests it).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
