@@ -685,3 +685,45 @@ TEST(GraspKind, ValidateReleasesTheObjectAndPushesItSixWays) {
 
 }  // namespace
 }  // namespace handsim
+
+namespace handsim {
+namespace {
+
+// grasp.tactile on the BarrettHand mug grasp: a pad on every link's +z face (where the
+// contact spheres are). At every sample the pads' total normal force equals the sum of
+// the contacts' normal forces in contacts.csv (written independently, from the contact
+// reports), each pad's equals its taxels' sum in tactile.csv, and the grasp is unchanged.
+TEST(GraspKind, TactilePadsReadTheContactForces) {
+  YAML::Node root = shipped();
+  root["grasp"]["tactile"]["pitch_mm"] = 4;
+  const std::string dir = tempDir("tactile"), plain = tempDir("tactile_plain");
+  ASSERT_TRUE(run(root, dir).ok);
+  ASSERT_TRUE(run(shipped(), plain).ok);
+  EXPECT_EQ(test::slurp(dir + "/grasp.csv"), test::slurp(plain + "/grasp.csv"));
+  std::map<std::string, double> contacts_fn, taxels_fn;  // by time
+  std::map<std::pair<std::string, std::string>, double> pad_taxels;  // (time, pad)
+  for (const auto& r : test::csvRows(dir + "/contacts.csv")) contacts_fn[r.at("time_s")] += std::stod(r.at("fn_N"));
+  for (const auto& r : test::csvRows(dir + "/tactile.csv")) {
+    taxels_fn[r.at("time_s")] += std::stod(r.at("fn_N"));
+    pad_taxels[{r.at("time_s"), r.at("pad")}] += std::stod(r.at("fn_N"));
+  }
+  int touching = 0;
+  for (const auto& row : test::csvRows(dir + "/trajectory.csv")) {
+    double pads = 0;
+    for (const auto& [col, v] : row)
+      if (col.size() > 5 && col.compare(col.size() - 5, 5, "_fn_N") == 0 && col.find("/") != std::string::npos) {
+        const double f = std::stod(v);
+        pads += f;
+        const std::string pad = col.substr(0, col.size() - 5);
+        auto it = pad_taxels.find({row.at("time_s"), pad});
+        EXPECT_NEAR(f, it == pad_taxels.end() ? 0.0 : it->second, 1e-9 * (1 + f)) << pad << " at " << row.at("time_s");
+      }
+    const double expect = contacts_fn.count(row.at("time_s")) ? contacts_fn[row.at("time_s")] : 0.0;
+    EXPECT_NEAR(pads, expect, 1e-9 * (1 + expect)) << "t = " << row.at("time_s");
+    touching += expect > 0;
+  }
+  EXPECT_GT(touching, 50);
+}
+
+}  // namespace
+}  // namespace handsim

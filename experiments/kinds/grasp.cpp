@@ -1,5 +1,6 @@
 #include "experiments/kinds/grasp.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 #include <tuple>
@@ -9,6 +10,7 @@
 #include "contact/grasp_wrench_space.h"
 #include "contact/grasp_validation.h"
 #include "contact/link_contact_points.h"
+#include "contact/tactile_pad.h"
 #include "control/auto_grasp.h"
 #include "control/grip_force.h"
 #include "experiments/config_schema.h"
@@ -50,9 +52,19 @@ struct ValidateConfig {
   double bench_displacement_m = 0.10, bench_rotation_rad = M_PI;
 };
 
+// grasp.tactile: a pad on the named faces of the links' box collision shapes.
+struct TactileConfig {
+  std::vector<std::string> links;     ///< empty: every link with a box collision shape
+  std::vector<std::string> faces{"+z"};
+  double pitch_m = 0.005;             ///< config: pitch_mm
+  double depth_m = 0.001;             ///< config: depth_mm (a contact point this close to the face is on the pad)
+  double threshold_N = 0;             ///< a taxel above it counts towards the contact area
+};
+
 struct GraspConfig : KindConfig {
   GraspMaterials materials;
   std::optional<ValidateConfig> validate;
+  std::optional<TactileConfig> tactile;
   std::string friction = "table";                     ///< table | object
   AutoGraspConfig auto_grasp;
   std::optional<GripForceConfig> grip_force;
@@ -105,9 +117,17 @@ Section<GraspConfig> graspSection() {
       .num("strict_rotation_deg", &V::strict_rotation_rad, 15, Check::Positive, kDeg)
       .num("bench_displacement_mm", &V::bench_displacement_m, 100, Check::Positive, kMm)
       .num("bench_rotation_deg", &V::bench_rotation_rad, 180, Check::Positive, kDeg);
+  using T = TactileConfig;
+  Section<T> t;
+  t.names("links", &T::links)
+      .names("faces", &T::faces, {"+z"})
+      .num("pitch_mm", &T::pitch_m, 5, Check::Positive, kMm)
+      .num("depth_mm", &T::depth_m, 1, Check::Positive, kMm)
+      .num("threshold_N", &T::threshold_N, 0, Check::NonNegative);
   Section<GraspConfig> s;
   s.sub("materials", &GraspConfig::materials, m)
       .optSub("validate", &GraspConfig::validate, v)
+      .optSub("tactile", &GraspConfig::tactile, t)
       .choice("friction", &GraspConfig::friction, "table", {"table", "object"})
       .sub("auto_grasp", &GraspConfig::auto_grasp, a)
       .optSub("grip_force", &GraspConfig::grip_force, gripForceSection())
@@ -137,6 +157,8 @@ struct GraspRun : ExperimentRun {
   CsvTable quality, contact_rows;
   QualityCache quality_cache;
   long quality_evaluations = 0;
+  std::vector<TactilePad> pads;            // grasp.tactile
+  CsvTable tactile_rows;
   // grasp.validate: what the success test rebuilds (a new model with the object free)
   std::shared_ptr<const HandDescription> desc;
   ModelOptions model_options;
@@ -153,6 +175,8 @@ struct GraspRun : ExperimentRun {
   void finish(const SimTK::State* final_state, RunResults& out) override;
   /// grasp.validate: the six continuations from the final state; validation.csv, metrics.
   void validate(const SimTK::State& s, RunResults& out) const;
+  /// grasp.tactile: each pad's summary into row[0..4 pads), its taxels into tactile_rows.
+  void sampleTactile(const SimTK::State& s, const std::vector<ContactReport>& rep, double* row);
   /// The active contacts of `rep` (contacts->report(s)) in the object frame; `which`: their report indices.
   std::vector<GraspContact> activeContacts(const SimTK::State& s, const std::vector<ContactReport>& rep,
                                            std::vector<int>* which = nullptr) const;
@@ -267,6 +291,52 @@ void checkClearAtStart(const Config& cfg, const HandDescription& desc, const Gra
     }
 }
 
+// grasp.tactile: one pad per named face of every box collision shape of the links: the
+// face's rectangle (corner, edge axes u, v in the link frame: the face's two other axes in
+// x, y, z order), named <link>/<shape>/<face>.
+void addPads(const Config& cfg, const HandDescription& desc, GraspRun& run) {
+  const TactileConfig& t = *run.gc->tactile;
+  for (const std::string& f : t.faces)
+    if (f.size() != 2 || (f[0] != '+' && f[0] != '-') || f[1] < 'x' || f[1] > 'z')
+      configFail(cfg, "grasp.tactile.faces", "'" + f + "' is not a face: +x, -x, +y, -y, +z or -z");
+  for (const std::string& l : t.links)
+    if (desc.findLink(l) < 0) configFail(cfg, "grasp.tactile.links", "no link '" + l + "' in " + cfg.hand.urdf);
+  for (const LinkSpec& l : desc.links) {
+    if (!t.links.empty() && std::find(t.links.begin(), t.links.end(), l.name) == t.links.end()) continue;
+    for (size_t k = 0; k < l.collisions.size(); ++k) {
+      const CollisionShape& c = l.collisions[k];
+      if (c.kind != CollisionShape::Kind::Box) continue;
+      for (const std::string& f : t.faces) {
+        const int ax = f[1] - 'x', a = (ax + 1) % 3, b = (ax + 2) % 3, u = std::min(a, b), v = std::max(a, b);
+        const SimTK::Vec3 h = c.box_size_m / 2;
+        // corner in G: ±h_ax on the face's axis, −h on the two others
+        SimTK::Vec3 corner_G = -h, e_u(0), e_v(0);
+        corner_G[ax] = f[0] == '+' ? h[ax] : -h[ax];
+        e_u[u] = 1;
+        e_v[v] = 1;
+        TactilePad p;
+        p.name = l.name + "/" + std::to_string(k) + "/" + f;
+        p.link = l.name;
+        p.o_L = c.X_LG * corner_G;
+        p.u_L = SimTK::UnitVec3(c.X_LG.R() * e_u);
+        p.v_L = SimTK::UnitVec3(c.X_LG.R() * e_v);
+        p.size_u_m = c.box_size_m[u];
+        p.size_v_m = c.box_size_m[v];
+        p.pitch_m = t.pitch_m;
+        p.depth_m = t.depth_m;
+        try {
+          validatePad(p);
+        } catch (const std::invalid_argument& e) {
+          configFail(cfg, "grasp.tactile", e.what());
+        }
+        run.pads.push_back(p);
+      }
+    }
+  }
+  if (run.pads.empty()) configFail(cfg, "grasp.tactile", "no box face of the listed links carries a pad");
+  run.tactile_rows.header = {"time_s", "pad", "i_u", "i_v", "fn_N", "shear_u_N", "shear_v_N"};
+}
+
 std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
   auto run = std::make_unique<GraspRun>();
   run->gc = &cfg.ownAs<GraspConfig>();
@@ -314,6 +384,7 @@ std::unique_ptr<GraspRun> buildRun(const Config& cfg) {
   setActuatedU(model, run->s0, u0);
   model.system().realize(run->s0, SimTK::Stage::Velocity);
   checkClearAtStart(cfg, *desc, *run, obj);
+  if (run->gc->tactile) addPads(cfg, *desc, *run);
   run->quality.header = {"time_s", "num_contacts", "force_closure", "epsilon", "volume", "worst_fx", "worst_fy",
                          "worst_fz", "worst_tx", "worst_ty", "worst_tz", "breakaways", "quality_recomputed"};
   run->contact_rows.header = {"time_s", "link", "point", "px_O_m", "py_O_m", "pz_O_m", "nx_O", "ny_O", "nz_O", "fn_N", "mu"};
@@ -338,6 +409,9 @@ std::vector<std::string> GraspRun::columns() const {
     h.push_back("internal_force_N");   // |f_int|: the contact forces in the null space of G
     h.push_back("balancing_force_N");  // |f_b| = |G⁺ G f|: the part that makes the net wrench
   }
+  // per tactile pad: total normal force, centre of pressure in the pad's (u, v), contact area
+  for (const TactilePad& p : pads)
+    for (const char* k : {"_fn_N", "_cop_u_mm", "_cop_v_mm", "_area_mm2"}) h.push_back(p.name + k);
   return h;
 }
 
@@ -368,6 +442,7 @@ void GraspRun::sample(const SimTK::State& s, double* row) {
     row[c++] = split.f_internal_N.norm();
     row[c++] = split.f_balancing_N.norm();
   }
+  if (!pads.empty()) sampleTactile(s, rep, row + c);
   // the quality of this sample's contacts, or the last one while they stay within tolerance
   const Wrench6Set W = graspEdgeWrenches(gcs, p_OCog, max_radius_m, static_cast<int>(gc->cone_edges));
   const bool recompute = !quality_cache.reusable(which, W, gc->quality_tolerance);
@@ -470,6 +545,26 @@ ordered_json qualityJson(const GraspRun& run, const SimTK::State& s, const GwsRe
   return qj;
 }
 
+void GraspRun::sampleTactile(const SimTK::State& s, const std::vector<ContactReport>& rep, double* row) {
+  const double threshold_N = gc->tactile->threshold_N;
+  for (const TactilePad& p : pads) {
+    const LinkInfo& li = plant->link(p.link);
+    const SimTK::Transform X_WL = plant->matter().getMobilizedBody(li.mobod).getBodyTransform(s) * li.X_BL;
+    const TactileReading r = readPad(p, X_WL, rep, point_link, threshold_N);
+    *row++ = r.total_fn_N;
+    *row++ = r.cop_uv_m[0] / kMm;
+    *row++ = r.cop_uv_m[1] / kMm;
+    *row++ = r.contact_area_m2 / (kMm * kMm);
+    for (int i = 0; i < r.n_u; ++i)
+      for (int j = 0; j < r.n_v; ++j) {
+        const size_t t = static_cast<size_t>(i * r.n_v + j);
+        if (r.fn_N[t] == 0 && r.shear_N[t] == SimTK::Vec2(0)) continue;
+        tactile_rows.rowText({formatDouble(s.getTime()), p.name, std::to_string(i), std::to_string(j), formatDouble(r.fn_N[t]),
+                              formatDouble(r.shear_N[t][0]), formatDouble(r.shear_N[t][1])});
+      }
+  }
+}
+
 // grasp.validate: from the closed grasp, the object released and pushed along ±x, ±y, ±z
 // (contact/grasp_validation.h); each motor holds its final torque with its servo gains.
 void GraspRun::validate(const SimTK::State& s, RunResults& out) const {
@@ -515,6 +610,7 @@ void GraspRun::validate(const SimTK::State& s, RunResults& out) const {
 void GraspRun::finish(const SimTK::State* final_state, RunResults& out) {
   out.files.emplace_back("grasp.csv", quality.text());
   out.files.emplace_back("contacts.csv", contact_rows.text());
+  if (!pads.empty()) out.files.emplace_back("tactile.csv", tactile_rows.text());
   out.meta["quality_evaluations"] = quality_evaluations;  // samples whose GWS was computed (not reused)
   if (!final_state) return;  // diverged: no final grasp to evaluate
   const SimTK::State& s = *final_state;
