@@ -100,6 +100,8 @@ PotentialQualityResult potentialQualityEnergy(const std::vector<VirtualContact>&
     bool outside = mean.squaredNorm() > 0 && halfSpace(mean);
     for (int k = 0; k < 6 && !outside; ++k)
       outside = (w.row(k).array() >= 0).all() || (w.row(k).array() <= 0).all();
+    // else the nearest-point search: exact up to kNotForceClosureProofTolerance
+    outside = outside || provesNotForceClosure(w);
     if (outside) {
       r.quality.num_wrenches = static_cast<int>(columns);
       r.energy = -r.quality.epsilon;

@@ -73,9 +73,10 @@ struct PotentialQualityOptions {
   int num_edges = kDefaultConeEdges;  ///< friction-pyramid sides
   /// Only the energy is needed: when every scaled wrench lies in a closed half-space
   /// through the origin along one of a few trial normals (±each wrench axis, the mean
-  /// wrench), the grasp is not force closure (ε = 0, energy −0, the value the hull gives
-  /// with its 1e-9 force-closure margin) and the hull is not built; `quality` then holds
-  /// only force_closure = false, epsilon = 0 and num_wrenches.
+  /// wrench), or provesNotForceClosure (contact/grasp_wrench_space.h) finds a direction c
+  /// with max_i c·w_i <= 1e-10, the grasp is not force closure (ε = 0, energy −0, the
+  /// value the hull gives with its 1e-9 force-closure margin) and no hull is built;
+  /// `quality` then holds only force_closure = false, epsilon = 0 and num_wrenches.
   bool energy_only = false;
 };
 

@@ -505,6 +505,91 @@ bool checkFullDimensional(const Wrench6Set& wrenches, GwsResult& q) {
 
 }  // namespace
 
+bool provesNotForceClosure(const Wrench6Set& W, Wrench6* direction, int max_iterations) {
+  if (!W.allFinite()) {
+    throw std::invalid_argument("grasp wrench space: the wrench set contains a non-finite value");
+  }
+  if (W.cols() == 0) {
+    if (direction) *direction = Wrench6::Unit(0);
+    return true;
+  }
+  constexpr int kCorral = kDim + 1;           // affinely independent points in 6-D, at most
+  constexpr double kPositiveWeight = 1e-12;   // a barycentric weight above this counts as > 0
+  const double scale = std::max(1.0, W.colwise().norm().maxCoeff());
+  const double rank_tol = 1e-12 * scale;
+  using Corral = Eigen::Matrix<double, kDim, Eigen::Dynamic, 0, kDim, kDim>;
+  thread_local Eigen::RowVectorXd dots;
+  std::array<Eigen::Index, kCorral> S{};
+  std::array<double, kCorral> lambda{}, mu{};
+  int k = 1;
+  W.colwise().squaredNorm().minCoeff(&S[0]);
+  lambda[0] = 1.0;
+  Wrench6 x = W.col(S[0]);
+  for (int iteration = 0; iteration < max_iterations; ++iteration) {
+    const double xx = x.squaredNorm();
+    if (!(xx > 0.0)) return false;  // the origin is a point of conv(S)
+    // support: the wrench least along x; the proof is checked on every wrench
+    dots.noalias() = x.transpose() * W;
+    Eigen::Index j = 0;
+    const double h = dots.minCoeff(&j);
+    const double x_norm = std::sqrt(xx);
+    if (h >= -kNotForceClosureProofTolerance * x_norm) {
+      if (direction) *direction = -x / x_norm;
+      return true;
+    }
+    // x is not the nearest point (h < 0 < |x|^2): add the support point to the corral
+    if (k == kCorral || std::find(S.begin(), S.begin() + k, j) != S.begin() + k) return false;
+    S[k] = j;
+    lambda[k] = 0.0;
+    ++k;
+    // minor cycle: move to the affine minimizer of the corral, dropping points whose
+    // weight reaches zero on the way, until it lies inside conv(corral)
+    for (;;) {
+      if (k == 1) {
+        mu[0] = 1.0;
+      } else {
+        Corral D(kDim, k - 1);
+        for (int i = 1; i < k; ++i) D.col(i - 1) = W.col(S[i]) - W.col(S[0]);
+        const Eigen::ColPivHouseholderQR<Corral> qr(D);
+        if (qr.matrixQR().diagonal().cwiseAbs().minCoeff() <= rank_tol) return false;
+        const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kDim, 1> alpha = qr.solve(-W.col(S[0]));
+        mu[0] = 1.0 - alpha.sum();
+        for (int i = 1; i < k; ++i) mu[i] = alpha(i - 1);
+      }
+      bool inside = true;
+      for (int i = 0; i < k; ++i) inside = inside && mu[i] > kPositiveWeight;
+      if (inside) {
+        std::copy(mu.begin(), mu.begin() + k, lambda.begin());
+        break;
+      }
+      // the farthest step from lambda toward mu that keeps every weight >= 0
+      double theta = 1.0;
+      int leaving = -1;
+      for (int i = 0; i < k; ++i) {
+        if (mu[i] > kPositiveWeight) continue;
+        const double step = lambda[i] - mu[i] > 0.0 ? lambda[i] / (lambda[i] - mu[i]) : 0.0;
+        if (leaving < 0 || step < theta) theta = step, leaving = i;
+      }
+      int kept = 0;
+      for (int i = 0; i < k; ++i) {
+        const double l = (1.0 - theta) * lambda[i] + theta * mu[i];
+        if (i == leaving || l <= kPositiveWeight) continue;
+        S[kept] = S[i];
+        lambda[kept++] = l;
+      }
+      k = kept;
+      if (k == 0) return false;
+      double total = 0.0;
+      for (int i = 0; i < k; ++i) total += lambda[i];
+      for (int i = 0; i < k; ++i) lambda[i] /= total;
+    }
+    x.setZero();
+    for (int i = 0; i < k; ++i) x += lambda[i] * W.col(S[i]);
+    if (k == kCorral) return false;  // a 6-simplex with the origin inside: 0 is in W
+  }
+  return false;
+}
+
 GraspWrenchSpace computeGwsFromWrenches(const Wrench6Set& wrenches) {
   GraspWrenchSpace gws;
   GwsResult& q = gws.quality;

@@ -84,6 +84,37 @@ struct GwsMeasures {
 /// volume = NaN). Throws std::invalid_argument only if a wrench is not finite.
 GwsResult computeGwsQuality(const Wrench6Set& wrenches, GwsMeasures measures = {});
 
+/// Depth below which provesNotForceClosure counts the origin as not interior.
+/// Absolute, like kForceClosureTolerance, and a tenth of it: the remaining 9e-10 is
+/// the room for the hull's round-off (Qhull's facet planes are good to ~1e-13 on
+/// these O(1) wrenches), so a proof at this depth is a hull margin <= 1e-9.
+constexpr double kNotForceClosureProofTolerance = 1e-10;
+
+/// A hull-free proof that the origin is not strictly inside W = conv(w_i) by more
+/// than kNotForceClosureProofTolerance: true only if it found a unit direction c with
+///   max_i c . w_i <= kNotForceClosureProofTolerance,
+/// checked on the wrenches themselves (not on the search's iterate), returned in
+/// `direction` if given. Every facet margin -b_k of W is then at most that depth (the
+/// origin is outside W, on its boundary or within 1e-10 of it; a degenerate W lies in
+/// such a half-space too), so computeGwsFromWrenches(wrenches).quality and
+/// computeGwsQuality(wrenches, any measures) have force_closure = false and
+/// epsilon = 0, the value it proves without a hull. Exception: when Qhull rejects
+/// "Qt" and joggles ("QJ"), its answer moves with the joggle; a joggle that makes a
+/// set within 1e-10 of the boundary force closure is not reproduced. False means "not
+/// proven": the origin is inside (force closure or within the tolerance band), within
+/// ~1e-7 of W's boundary (the nearest point is then too small for its direction to be
+/// known in double precision: e.g. the origin on the boundary, or in a rank-deficient
+/// set's subspace), or the search gave up (iteration cap, affinely dependent corral);
+/// the caller builds the hull. Complete when the origin is clearly outside W.
+/// Method: Wolfe's nearest-point algorithm (1976) on the wrenches, stopped as soon as
+/// the iterate x separates (min_i x . w_i >= -tol |x|, c = -x / |x|), or when its
+/// corral is a 7-point simplex around the origin (the origin is in W). One pass over
+/// the wrenches (6 N multiply-adds) per iteration, at most max_iterations of them; no
+/// allocation. An empty set is proven (c = e_0). Throws std::invalid_argument if a
+/// wrench is not finite.
+bool provesNotForceClosure(const Wrench6Set& wrenches, Wrench6* direction = nullptr,
+                           int max_iterations = 200);
+
 /// Quality only: computeGwsQuality(graspEdgeWrenches(...), measures); with the
 /// default measures it equals computeL1Gws(...).quality. Throws as computeL1Gws.
 GwsResult evaluateGrasp(const std::vector<GraspContact>& contacts, const Eigen::Vector3d& p_OCog,

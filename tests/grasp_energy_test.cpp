@@ -200,5 +200,56 @@ TEST(GraspEnergy, MeasuresOverloadAndEnergyOnlyGiveTheSameEnergy) {
   EXPECT_THROW(potentialQualityEnergy(one, {}, SimTK::Vec3(0), 0.1), std::invalid_argument);
 }
 
+// The planner's case: many contacts (10..60, as a hand's near virtual contacts), on a
+// tilted cap of the sphere (rarely force closure, and not along a wrench axis, so the
+// trial normals seldom prove it and the nearest-point proof must) or all round a box.
+// energy_only equals the hull path's energy bit for bit (-0.0 when not force closure).
+TEST(GraspEnergy, EnergyOnlyEqualsTheHullOnManyContactSets) {
+  std::mt19937_64 rng(5);
+  auto u = [&rng] { return std::uniform_real_distribution<double>(-1, 1)(rng); };
+  int fc = 0, not_fc = 0, proven = 0;
+  for (int n = 0; n < 120; ++n) {
+    const bool on_sphere = n % 2 == 0;
+    const ContactObjectSpec obj = on_sphere ? sphere() : box();
+    const int count = 10 + n % 51;
+    Eigen::Vector3d axis(u(), u(), u());
+    axis.normalize();
+    const double cap = 0.2 + 0.8 * (n % 5) / 4.0;  // 0.2: a narrow cap .. 1: a hemisphere
+    std::vector<VirtualContact> contacts;
+    for (int i = 0; i < count; ++i) {
+      if (on_sphere) {
+        Eigen::Vector3d d(u(), u(), u());
+        d = (axis + cap * d).normalized();
+        const double gap = 0.02 * (u() + 1);  // 0..40 mm off the surface
+        contacts.push_back({v3((kSphereRadius_m + gap) * d), SimTK::UnitVec3(v3(-d + 0.2 * Eigen::Vector3d(u(), u(), u())))});
+      } else {
+        const int face = static_cast<int>((u() + 1) * 3) % 6;
+        const int a = face / 2;
+        const double sign = face % 2 ? -1 : 1;
+        SimTK::Vec3 p(u() * 0.04, u() * 0.03, u() * 0.02);
+        p[a] = sign * (obj.box_half_extents_m[a] + 0.01 * (u() + 1));
+        SimTK::Vec3 n_link(0.3 * u(), 0.3 * u(), 0.3 * u());
+        n_link[a] = -sign;
+        contacts.push_back({p, SimTK::UnitVec3(n_link)});
+      }
+    }
+    PotentialQualityOptions o;
+    o.mu = 0.3 + 0.7 * (n % 3) / 2.0;
+    const PotentialQualityResult ref = potentialQualityEnergy(obj, contacts, o);
+    o.energy_only = true;
+    const PotentialQualityResult fast = potentialQualityEnergy(obj, contacts, o);
+    EXPECT_EQ(std::signbit(ref.energy), std::signbit(fast.energy)) << n;
+    EXPECT_EQ(ref.energy, fast.energy) << n;
+    EXPECT_EQ(ref.quality.force_closure, fast.quality.force_closure) << n;
+    if (ref.valid_contacts < kPotentialQualityMinContacts) continue;
+    (ref.quality.force_closure ? fc : not_fc) += 1;
+    // energy_only skipped the hull exactly when the nearest-point proof (or a trial normal) fired
+    if (!ref.quality.force_closure && fast.quality.num_facets == 0) ++proven;
+  }
+  EXPECT_GT(fc, 10);
+  EXPECT_GT(not_fc, 10);
+  EXPECT_EQ(proven, not_fc);  // none of these needed the hull
+}
+
 }  // namespace
 }  // namespace handsim

@@ -540,5 +540,159 @@ TEST(GraspWrenchSpace, VolumeIsNaNOnlyWhenNotRequested) {
                std::invalid_argument);
 }
 
+// ---- the hull-free not-force-closure proof (provesNotForceClosure) ----
+
+Eigen::Matrix<double, 6, 6> randomOrthogonal6(std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::Matrix<double, 6, 6> A;
+  for (int i = 0; i < 36; ++i) A(i) = g(rng);
+  return Eigen::HouseholderQR<Eigen::Matrix<double, 6, 6>>(A).householderQ();
+}
+
+// Whenever the proof fires, the hull (full, and the epsilon-only path) says not force
+// closure with epsilon exactly 0 (the energy -eps = -0.0, the same bits), and the
+// returned direction c is a unit vector with max_i c . w_i <= the proof tolerance.
+// Returns whether it fired.
+bool expectProofAgreesWithHull(const Wrench6Set& W, const std::string& what) {
+  Wrench6 c = Wrench6::Zero();
+  const bool proven = provesNotForceClosure(W, &c);
+  const GwsResult full = computeGwsFromWrenches(W).quality;
+  const GwsResult fast = computeGwsQuality(W, GwsMeasures{false});
+  EXPECT_EQ(fast.force_closure, full.force_closure) << what;
+  EXPECT_EQ(provesNotForceClosure(W), proven) << what;  // deterministic, direction optional
+  if (!proven) return false;
+  EXPECT_FALSE(full.force_closure) << what << " margin " << full.min_facet_margin;
+  EXPECT_FALSE(fast.force_closure) << what;
+  EXPECT_EQ(full.epsilon, 0.0) << what;
+  EXPECT_EQ(fast.epsilon, 0.0) << what;
+  EXPECT_TRUE(std::signbit(-full.epsilon)) << what;  // the planner's energy: -0.0
+  EXPECT_NEAR(c.norm(), 1.0, 1e-15) << what;
+  if (W.cols() > 0) EXPECT_LE(support(W, c), kNotForceClosureProofTolerance) << what;
+  // every hull facet margin is at most the proven depth (+ Qhull round-off)
+  if (full.degenerate_reason.empty()) {
+    EXPECT_LE(full.min_facet_margin, kNotForceClosureProofTolerance + kRoundOffTol) << what;
+  }
+  return true;
+}
+
+// Random grasps (sphere, one cap, box faces): the proof never contradicts the hull,
+// and it proves every non-force-closure grasp whose origin is clearly outside.
+TEST(GraspWrenchSpace, NotForceClosureProofAgreesWithTheHullOnRandomGrasps) {
+  std::mt19937 rng(31);
+  int proven = 0, force_closure = 0, outside = 0;
+  for (int trial = 0; trial < 400; ++trial) {
+    const RandomGrasp g = randomGrasp(rng);
+    const Wrench6Set W = graspEdgeWrenches(g.contacts, g.p_OCog, g.max_radius_m, g.num_edges);
+    const std::string what = "grasp " + std::to_string(trial);
+    const bool p = expectProofAgreesWithHull(W, what);
+    const GwsResult full = computeGwsFromWrenches(W).quality;
+    proven += p;
+    force_closure += full.force_closure;
+    if (full.degenerate_reason.empty() && full.min_facet_margin < -1e-6) {
+      ++outside;
+      EXPECT_TRUE(p) << what << ": origin outside (margin " << full.min_facet_margin << ")";
+    }
+  }
+  EXPECT_GT(force_closure, 50);
+  EXPECT_GT(outside, 50);
+  EXPECT_GE(proven, outside);
+}
+
+// Point clouds: Gaussian, shifted so the origin is inside, near the boundary or outside;
+// too few points (0, 1, 6); rank-deficient (a 5-D subspace through the origin, an affine
+// hyperplane off it); duplicates. The proof never contradicts the hull; it is complete
+// where the origin is clearly off the set (outside a full hull, off an affine
+// hyperplane, fewer than 7 points). A 5-D subspace through the origin holds the origin
+// on W's boundary: the nearest point is the origin itself, so the nearest-point search
+// has no direction and (correctly) leaves it to the hull.
+TEST(GraspWrenchSpace, NotForceClosureProofAgreesWithTheHullOnDegenerateAndShiftedClouds) {
+  std::mt19937 rng(32);
+  std::normal_distribution<double> g(0.0, 1.0);
+  auto cloud = [&](int n) {
+    Wrench6Set W(6, n);
+    for (int i = 0; i < 6 * n; ++i) W(i) = g(rng);
+    return W;
+  };
+  int proven = 0, cases = 0;
+  for (int n : {0, 1, 3, 6, 7, 8, 12, 30, 200}) {
+    for (double shift : {0.0, 0.5, 1.0, 1.5, 2.0, 3.0, 6.0}) {
+      for (int rep = 0; rep < 4; ++rep, ++cases) {
+        Wrench6Set W = cloud(n);
+        Wrench6 u;
+        for (int i = 0; i < 6; ++i) u(i) = g(rng);
+        W.colwise() += shift * u.normalized();
+        const std::string what = "n " + std::to_string(n) + " shift " + std::to_string(shift);
+        const bool p = expectProofAgreesWithHull(W, what);
+        proven += p;
+        if (n < 7) {  // no 6-D hull: epsilon 0; every such set lies in a half-space
+          EXPECT_TRUE(p) << what;
+        }
+        const GwsResult full = computeGwsFromWrenches(W).quality;
+        if (full.degenerate_reason.empty() && full.min_facet_margin < -1e-6) EXPECT_TRUE(p) << what;
+        // rank-deficient versions: the last coordinate projected out (a 5-D subspace
+        // through the origin), or set to 1 (an affine hyperplane not through it)
+        if (n >= 7) {
+          const Eigen::Matrix<double, 6, 6> Q = randomOrthogonal6(rng);
+          Wrench6Set flat = Q.transpose() * W;
+          flat.row(5).setZero();
+          expectProofAgreesWithHull(Q * flat, what + " in a 5-D subspace");
+          flat.row(5).setOnes();
+          EXPECT_TRUE(expectProofAgreesWithHull(Q * flat, what + " on an affine hyperplane")) << what;
+          Wrench6Set twice(6, 2 * n);
+          twice << W, W;
+          EXPECT_EQ(expectProofAgreesWithHull(twice, what + " duplicated"), p) << what;
+        }
+      }
+    }
+  }
+  EXPECT_GT(proven, cases / 4);
+  EXPECT_LT(proven, cases);
+}
+
+// The boundary band: the hypercube [-1, 1]^6 shifted so the origin is at depth delta
+// below its facet x_0 = delta, then rotated (so the depth holds only up to round-off).
+// delta <= 0: outside or on the boundary (hull: not force closure, energy -0.0); delta in
+// (0, 1e-9]: inside but not force closure (margin <= 1e-9); delta > 1e-9: force closure.
+// Whatever fires must agree with the hull (the 1e-10 tolerance is below the hull's 1e-9).
+// Never proven for delta > 2e-10 (no c has max c . w <= 1e-10, up to round-off). Proven
+// for delta <= -1e-6. Within ~1e-7 of the boundary (delta = -1e-9 .. 1e-10, and the
+// origin exactly on it) the nearest point is too close to the origin for its direction
+// to be known in double precision (|x| ~ |delta|, x's round-off ~1e-16): the proof may
+// fail there, and then the hull decides (slower, the same result).
+// Also the half-cube {x_0 <= 0} (points on the boundary plane and behind it) and a
+// frictionless sphere grasp (rank 3): on the boundary, agreement only.
+TEST(GraspWrenchSpace, NotForceClosureProofOnTheBoundaryBand) {
+  std::mt19937 rng(33);
+  Wrench6Set cube(6, 64);
+  for (int v = 0; v < 64; ++v)
+    for (int i = 0; i < 6; ++i) cube(i, v) = (v >> i) & 1 ? 1.0 : -1.0;
+  for (double delta : {-1e-3, -1e-6, -1e-9, -1e-12, 0.0, 1e-12, 5e-11, 3e-10, 9e-10, 2e-9, 1e-6, 0.5}) {
+    for (int rep = 0; rep < 5; ++rep) {
+      Wrench6Set W = cube;
+      W.row(0).array() -= 1.0 - delta;
+      if (rep > 0) W = randomOrthogonal6(rng) * W;
+      const std::string what = "delta " + std::to_string(delta) + " rep " + std::to_string(rep);
+      const bool p = expectProofAgreesWithHull(W, what);
+      if (delta <= -1e-6) EXPECT_TRUE(p) << what;
+      if (delta > 2 * kNotForceClosureProofTolerance) EXPECT_FALSE(p) << what;
+      const GwsResult full = computeGwsFromWrenches(W).quality;
+      EXPECT_EQ(full.force_closure, delta > 1.5e-9) << what << " margin " << full.min_facet_margin;
+    }
+  }
+  // half-cube: x_0 in {-1, 0}: 32 points on the plane through the origin
+  for (int rep = 0; rep < 5; ++rep) {
+    Wrench6Set W = cube;
+    W.row(0) = (W.row(0).array() - 1.0) / 2.0;
+    if (rep > 0) W = randomOrthogonal6(rng) * W;
+    expectProofAgreesWithHull(W, "half-cube " + std::to_string(rep));
+  }
+  // six frictionless contacts on a sphere: no torque at all (rank 3), the origin on W's boundary
+  std::vector<Eigen::Vector3d> dirs = equator120();
+  for (int i = 0; i < 3; ++i) dirs.push_back(Eigen::Vector3d(dirs[i].x(), dirs[i].y(), 0.5).normalized());
+  const Wrench6Set W = graspEdgeWrenches(sphereGrasp(dirs, 0.0), Eigen::Vector3d::Zero(), kSphereRadius_m, 4);
+  expectProofAgreesWithHull(W, "frictionless sphere grasp");
+  EXPECT_THROW(provesNotForceClosure(Wrench6Set::Constant(6, 10, NAN)), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace handsim
