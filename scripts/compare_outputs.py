@@ -78,7 +78,9 @@ def run_config(binary, src, name, out_dir, jobs):
     path = os.path.join(src, "experiments", "configs", name)
     with open(path, encoding="utf-8") as f:
         is_sweep = any(line.startswith("sweep:") for line in f)
-    argv = [binary, "sweep" if is_sweep else "run", path, "--out", out_dir, "--force"]
+    # a fresh folder each time (`handsim sweep` has no --force; a stale folder would resume)
+    shutil.rmtree(out_dir, ignore_errors=True)
+    argv = [binary, "sweep" if is_sweep else "run", path, "--out", out_dir]
     if is_sweep:
         argv += ["--jobs", str(jobs)]
     r = subprocess.run(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
