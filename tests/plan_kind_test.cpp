@@ -377,3 +377,56 @@ TEST(PlanKind, PreGraspsBackOffAgainstTheApproachDirectionOutOfTheObject) {
     if (c.file == "leap_plan_mug.yaml") EXPECT_GT(backed_off, 0) << "no LEAP pre-grasp needed a retreat: the test shows nothing";
   }
 }
+
+namespace handsim {
+namespace {
+
+// plan.execute with a grasp config that validates (grasp.validate): each executed grasp
+// runs the success test; grasps.csv's `validated` column is each execution's own
+// meta.json `success`, validated_grasps counts them and success_rate is that over the
+// executed; the search's grasps.partial.csv is gone once grasps.csv is written.
+TEST(PlanKind, ExecutedGraspsAreValidatedInTheDynamics) {
+  YAML::Node exec = readConfigYaml(test::shippedConfig("barrett_grasp_cylinder.yaml"));
+  exec["hand"]["urdf"] = test::urdf("barrett_bh8.urdf");
+  exec["objects"][0]["mass_kg"] = 0.3;
+  exec["grasp"]["validate"]["hold_s"] = 0.2;
+  const std::string dir = test::freshDir("validated_plan");
+  YAML::Emitter em;
+  em << exec;
+  const std::string exec_file = test::writeText(dir + "/exec.yaml", em.c_str());
+  YAML::Node root = shipped("barrett_plan_mug.yaml");
+  root["plan"]["steps"] = 400;
+  root["plan"]["restarts"] = 1;
+  root["plan"]["execute"]["grasps"] = 2;
+  root["plan"]["execute"]["config"] = exec_file;
+  root["objects"][0]["mass_kg"] = 0.3;  // the executions grasp the plan's object
+  const RunOutcome oc = run(root, "barrett_plan_mug.yaml", dir + "/plan");
+  ASSERT_TRUE(oc.ok) << oc.reason;
+  const auto rows = test::csvRows(dir + "/plan/grasps.csv");
+  int validated = 0, executed = 0;
+  for (size_t r = 0; r < rows.size() && r < 2; ++r) {
+    if (rows[r].at("executed_status") != "ok") continue;
+    ++executed;
+    const auto meta = nlohmann::json::parse(test::slurp(dir + "/plan/execute/rank_" + std::to_string(r + 1) + "/meta.json"));
+    const int success = meta["metrics"]["success"].get<int>();
+    EXPECT_EQ(std::stoi(rows[r].at("validated")), success) << "rank " << r + 1;
+    validated += success;
+    EXPECT_TRUE(std::filesystem::exists(dir + "/plan/execute/rank_" + std::to_string(r + 1) + "/validation.csv"));
+  }
+  ASSERT_GT(executed, 0);
+  EXPECT_EQ(oc.metric("validated_grasps"), validated);
+  EXPECT_DOUBLE_EQ(oc.metric("success_rate"), static_cast<double>(validated) / oc.metric("executed_grasps"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plan/grasps.partial.csv"));
+  // without grasp.validate in the execute config: no column, no metrics (shipped plans unchanged)
+  YAML::Node plain = shipped("barrett_plan_mug.yaml");
+  plain["plan"]["steps"] = 100;
+  plain["plan"]["restarts"] = 1;
+  plain["plan"]["execute"]["grasps"] = 0;
+  const RunOutcome op = run(plain, "barrett_plan_mug.yaml", dir + "/plain");
+  ASSERT_TRUE(op.ok);
+  EXPECT_TRUE(std::isnan(op.metric("validated_grasps")));
+  EXPECT_EQ(test::slurp(dir + "/plain/grasps.csv").find("validated"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace handsim

@@ -12,6 +12,7 @@
 #include "contact/grasp_energy.h"
 #include "contact/link_contact_points.h"
 #include "control/simulated_annealing.h"
+#include "experiments/atomic_file.h"
 #include "experiments/config_schema.h"
 #include "experiments/experiment.h"
 #include "experiments/kinds/common.h"
@@ -247,6 +248,7 @@ struct PlanRun : ExperimentRun {
   long evaluations = 0, illegal = 0;
   const Config* cfg = nullptr;
   YAML::Node execute_tree;              // plan.execute.config as read
+  bool validating = false;              // it has grasp.validate: each execution runs the success test
   SimTK::Transform X_WH_execute;        // its hand base pose
   std::vector<ContactPointSpec> execute_points;  // its contact points
 
@@ -512,6 +514,7 @@ void checkExecuteConfig(const Config& cfg, PlanRun& run) {
   if (fs::weakly_canonical(ec.hand.urdf) != fs::weakly_canonical(cfg.hand.urdf))
     configFail(cfg, "plan.execute.config", x.config + ": its hand.urdf " + ec.hand.urdf + " is not this plan's " + cfg.hand.urdf);
   run.execute_tree = readConfigYaml(x.config);
+  run.validating = run.execute_tree["grasp"] && run.execute_tree["grasp"]["validate"].IsDefined();
   run.X_WH_execute = modelOptions(ec.hand).X_WRoot;
   run.execute_points = sampledContactPoints(ec, *handDescription(ec), [](const std::string&) { return -1.0; });
 }
@@ -664,6 +667,7 @@ struct Execution {
   double epsilon = NAN, contacts = NAN;
   double retreat_m = 0;  // the pre-grasp backed off against the approach direction (clearPreGrasp)
   bool force_closure = false;
+  double validated = NAN;  // grasp.validate of the execute config: 1 all six directions held, 0 not; NaN: not run
   bool held() const { return status == "ok" && force_closure; }
 };
 
@@ -731,6 +735,7 @@ Execution executeGrasp(PlanRun& run, const std::vector<double>& x, const std::st
     e.force_closure = o.metric("force_closure") == 1;
     e.epsilon = o.metric("epsilon");
     e.contacts = o.metric("num_contacts");
+    e.validated = o.metric("success");
   } catch (const ConfigError& err) {
     e.status = "not_run";
     e.reason = err.what();
@@ -794,6 +799,8 @@ CsvTable graspsTable(const PlanRun& run, const std::vector<RankedGrasp>& closed,
   for (const char* h : {"num_contacts", "force_closure", "epsilon", "volume", "executed_status", "executed_retreat_m", "executed_contacts",
                         "executed_force_closure", "executed_epsilon", "held"})
     t.header.push_back(h);
+  // with the execute config's grasp.validate: the success test's verdict per executed grasp
+  if (run.validating) t.header.push_back("validated");
   for (size_t r = 0; r < closed.size(); ++r) {
     const auto& [b, g] = closed[r];
     const Execution e = r < exec.size() ? exec[r] : Execution{};
@@ -805,6 +812,7 @@ CsvTable graspsTable(const PlanRun& run, const std::vector<RankedGrasp>& closed,
                                  formatDouble(e.retreat_m), formatDouble(e.contacts), std::string(e.force_closure ? "1" : "0"),
                                  formatDouble(e.epsilon), std::string(e.held() ? "1" : "0")})
       row.push_back(v);
+    if (run.validating) row.push_back(formatDouble(e.validated));
     t.rowText(row);
   }
   return t;
@@ -826,9 +834,14 @@ void PlanRun::finish(const SimTK::State*, RunResults& out) {
   fs::remove_all(exec_dir);
   std::vector<Execution> exec;
   ordered_json ej = ordered_json::array();
+  // the finished search survives an interrupted execution: grasps.partial.csv after the
+  // search and after each execution (the complete grasps.csv replaces it at the end)
+  const std::string partial = (fs::path(output_dir) / "grasps.partial.csv").string();
+  writeFileAtomic(partial, graspsTable(*this, closed, exec).text());
   for (size_t r = 0; r < closed.size() && static_cast<long>(r) < pc->execute.grasps; ++r) {
     const std::string folder = "execute/rank_" + std::to_string(r + 1);
     exec.push_back(executeGrasp(*this, closed[r].first->x, (fs::path(output_dir) / folder).string()));
+    writeFileAtomic(partial, graspsTable(*this, closed, exec).text());
     const Execution& e = exec.back();
     const GwsResult& q = closed[r].second.quality;
     ej.push_back({{"rank", r + 1}, {"folder", folder}, {"status", e.status}, {"reason", e.reason},
@@ -836,7 +849,9 @@ void PlanRun::finish(const SimTK::State*, RunResults& out) {
                   {"planned_contacts", closed[r].second.contacts.size()}, {"executed_contacts", numberOrNull(e.contacts)},
                   {"retreat_m", e.retreat_m},
                   {"held", e.held()}});
+    if (validating) ej.back()["validated"] = numberOrNull(e.validated);
   }
+  fs::remove(partial);
   int fc = 0, held = 0;
   for (const auto& c : closed) fc += c.second.quality.force_closure ? 1 : 0;
   for (const Execution& e : exec) held += e.held() ? 1 : 0;
@@ -849,6 +864,13 @@ void PlanRun::finish(const SimTK::State*, RunResults& out) {
                  {"executed_grasps", exec.size()},
                  {"held_grasps", held},
                  {"best_executed_epsilon", exec.empty() ? ordered_json(nullptr) : numberOrNull(exec.front().epsilon)}};
+  if (validating) {
+    // the field's success test over the executed grasps (grasp.validate of the execute config)
+    int validated = 0;
+    for (const Execution& e : exec) validated += e.validated == 1 ? 1 : 0;
+    out.metrics["validated_grasps"] = validated;
+    out.metrics["success_rate"] = exec.empty() ? ordered_json(nullptr) : ordered_json(static_cast<double>(validated) / exec.size());
+  }
   out.meta["energy_evaluations"] = evaluations;
   out.meta["illegal_states"] = illegal;
   out.meta["virtual_contacts"] = virtual_points.size();
