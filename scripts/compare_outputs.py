@@ -10,7 +10,8 @@ Each revision is checked out in its own git worktree under --work (default
 of that revision is run (`handsim sweep` for a config with
 a top-level `sweep:`, else `handsim run`). Then every output file of every config is
 compared after removing what legitimately differs between two runs: the revision and the
-wall time in meta.json files (keys git_revision, wall_time_s), a wall_time_s column in CSV
+wall time in meta.json files (keys git_revision, wall_time_s; and a sweep run's config_hash,
+a hash of its resolved config, which holds the worktree's paths), a wall_time_s column in CSV
 files, and the worktree's absolute path (configs record their resolved file paths).
 Figures are not drawn (no --plot): the comparison is of the numbers.
 
@@ -27,7 +28,10 @@ import shutil
 import subprocess
 import sys
 
-TIMING_KEYS = {"git_revision", "wall_time_s"}
+# what differs between two revisions' runs of the same config without a change of result:
+# the revision, the wall time, and a sweep run's config_hash (the resolved config it
+# hashes holds the worktree's absolute paths)
+TIMING_KEYS = {"git_revision", "wall_time_s", "config_hash"}
 
 
 def run(argv, **kw):
