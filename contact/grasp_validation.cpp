@@ -66,6 +66,7 @@ HoldDirection holdOne(const HandModel& model, const ContactModel& contact, const
   sim.sample_dt_s = o.sample_dt_s;
   sim.events = contact.eventFunctions();
   const SimulationResult res = simulate(model, s, sim, [&](const SimTK::State& st) {
+    if (o.poll) o.poll();
     const SimTK::Transform X_WO = body.getBodyTransform(st);
     // displacement |c − c0|, rotation angle of R0ᵀ R
     r.final_offset_W = X_WO * p_OCom - c0;
@@ -73,6 +74,9 @@ HoldDirection holdOne(const HandModel& model, const ContactModel& contact, const
     r.max_displacement_m = std::max(r.max_displacement_m, r.final_displacement_m);
     r.max_rotation_rad = std::max(r.max_rotation_rad, std::abs((~X_WO0.R() * X_WO.R()).convertRotationToAngleAxis()[0]));
   });
+  // simulate() turns a callback's exception into a failed run: poll again out here, so a
+  // stop request leaves validateGraspHold instead of failing this direction
+  if (o.poll) o.poll();
   r.status = res.status == RunStatus::Ok ? "ok" : res.reason;
   model.system().realize(s, SimTK::Stage::Velocity);
   for (const ContactReport& c : contact.report(s)) r.contacts_at_end += c.active;

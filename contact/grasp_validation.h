@@ -13,6 +13,7 @@
 #include <vector>
 
 #include <cmath>
+#include <functional>
 
 #include "contact/contact_force.h"
 #include "model/hand_model.h"
@@ -30,6 +31,11 @@ struct HoldTestOptions {
   /// 3 and 0.05 for every joint.
   std::vector<double> kp, kd;
   SimulationOptions sim;                ///< integrator, accuracy (t_final_s, sample_dt_s, events are set here)
+  /// Polled at every sample and after each continuation (optional): it may throw to
+  /// abandon the test (e.g. on a stop signal); the exception propagates out of
+  /// validateGraspHold (the throw inside a sample ends that continuation; the one after it
+  /// leaves).
+  std::function<void()> poll;
 };
 
 struct HoldDirection {

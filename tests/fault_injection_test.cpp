@@ -268,6 +268,27 @@ TEST_F(FaultInjection, AStopSignalDuringThePlannersSearchEndsItAsInterrupted) {
   EXPECT_TRUE(tempFiles(dir + "/out").empty());
 }
 
+TEST_F(FaultInjection, AStopSignalDuringGraspValidationEndsItAsInterrupted) {
+  // regression: the six hold tests of grasp.validate ran to their end before a signal was seen
+  const std::string dir = test::freshDir("iv");
+  YAML::Node root = readConfigYaml(test::shippedConfig("barrett_grasp_cylinder.yaml"));
+  root["duration_s"] = 0.05;  // 6 samples of the close, then the hold tests' samples
+  root["objects"][0]["mass_kg"] = 0.3;
+  root["grasp"]["validate"]["hold_s"] = 0.3;
+  setStopSignalForTest(SIGTERM, 20);  // past the close's polls: inside the first hold test
+  try {
+    runExperiment(parseConfig(root, test::shippedConfig("barrett_grasp_cylinder.yaml")), dir + "/out");
+    FAIL() << "no Interrupted";
+  } catch (const Interrupted& e) {
+    EXPECT_EQ(e.signal, SIGTERM);
+    EXPECT_NE(std::string(e.what()).find("grasp.validate"), std::string::npos) << e.what();
+  }
+  const json meta = readJson(dir + "/out/meta.json");
+  EXPECT_EQ(meta["status"], "interrupted");
+  EXPECT_FALSE(fs::exists(dir + "/out/validation.csv"));
+  EXPECT_TRUE(tempFiles(dir + "/out").empty());
+}
+
 TEST_F(FaultInjection, AStopSignalInANestedRunMarksTheOuterRunInterrupted) {
   // the pipeline's nested plan run is interrupted at its first sample: both meta.json say so
   const std::string dir = test::freshDir("in");

@@ -17,6 +17,7 @@
 #include "experiments/experiment.h"
 #include "experiments/kinds/common.h"
 #include "experiments/kinds/grip.h"
+#include "experiments/stop_signal.h"
 #include "model/units.h"
 
 using nlohmann::ordered_json;
@@ -580,6 +581,8 @@ void GraspRun::validate(const SimTK::State& s, RunResults& out) const {
   o.bench_displacement_m = v.bench_displacement_m;
   o.bench_rotation_rad = v.bench_rotation_rad;
   o.sim = sim_options;
+  // a stop signal ends the test at the next sample (meta.json: interrupted), not after six holds
+  o.poll = [] { throwIfStopRequested("in grasp.validate"); };
   SimTK::Vector tau(static_cast<int>(motors.size()));
   for (size_t k = 0; k < motors.size(); ++k) {
     tau[static_cast<int>(k)] = st.motors[k].tau;
