@@ -180,16 +180,22 @@ TEST(PlanKind, ShippedConfigsFindForceClosureGraspsOfTheMugAndTheHandset) {
   }
 }
 
+// The shipped mug grasp as an execute config (absolute URDF path), edited, written to
+// dir/exec.yaml; returns its path.
+static std::string writeExecConfig(const std::string& dir, const std::function<void(YAML::Node&)>& edit) {
+  YAML::Node exec = readConfigYaml(test::shippedConfig("barrett_grasp_cylinder.yaml"));
+  exec["hand"]["urdf"] = test::urdf("barrett_bh8.urdf");
+  edit(exec);
+  YAML::Emitter em;
+  em << exec;
+  return test::writeText(dir + "/exec.yaml", em.c_str());
+}
+
 TEST(PlanKind, AFrictionlessExecutionOfAMugGraspIsFlaggedNotHeld) {
   // a frictionless grasp of a cylinder is never force closure: every normal
   // meets the axis, so no contact resists a torque about it
-  YAML::Node exec = readConfigYaml(test::shippedConfig("barrett_grasp_cylinder.yaml"));
-  exec["hand"]["urdf"] = test::urdf("barrett_bh8.urdf");
-  exec["grasp"]["friction"] = "object";
   const std::string dir = test::freshDir("frictionless");
-  YAML::Emitter em;
-  em << exec;
-  const std::string exec_file = test::writeText(dir + "/exec.yaml", em.c_str());
+  const std::string exec_file = writeExecConfig(dir, [](YAML::Node& e) { e["grasp"]["friction"] = "object"; });
   YAML::Node root = shipped("barrett_plan_mug.yaml");
   root["plan"]["steps"] = 300;
   root["plan"]["restarts"] = 1;
@@ -386,14 +392,11 @@ namespace {
 // meta.json `success`, validated_grasps counts them and success_rate is that over the
 // executed; the search's grasps.partial.csv is gone once grasps.csv is written.
 TEST(PlanKind, ExecutedGraspsAreValidatedInTheDynamics) {
-  YAML::Node exec = readConfigYaml(test::shippedConfig("barrett_grasp_cylinder.yaml"));
-  exec["hand"]["urdf"] = test::urdf("barrett_bh8.urdf");
-  exec["objects"][0]["mass_kg"] = 0.3;
-  exec["grasp"]["validate"]["hold_s"] = 0.2;
   const std::string dir = test::freshDir("validated_plan");
-  YAML::Emitter em;
-  em << exec;
-  const std::string exec_file = test::writeText(dir + "/exec.yaml", em.c_str());
+  const std::string exec_file = writeExecConfig(dir, [](YAML::Node& e) {
+    e["objects"][0]["mass_kg"] = 0.3;
+    e["grasp"]["validate"]["hold_s"] = 0.2;
+  });
   YAML::Node root = shipped("barrett_plan_mug.yaml");
   root["plan"]["steps"] = 400;
   root["plan"]["restarts"] = 1;
